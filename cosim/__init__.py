@@ -1,0 +1,1 @@
+"""ligafab.cosim"""

@@ -1,0 +1,97 @@
+"""Compile ligafab's C models with the system C compiler, once, cached by source hash.
+
+`library()` returns the ctypes handle of the shared library built from every model's `core.c`
+plus `c/common/*.c`: the same physics functions that the FMU binaries are built from.
+The cache lives in $LIGAFAB_CACHE (default ~/.cache/ligafab); a build goes to a temporary
+file that is renamed into place, so concurrent processes never load a half-written library.
+"""
+from __future__ import annotations
+
+import ctypes
+import hashlib
+import os
+import shutil
+import subprocess
+import tempfile
+from functools import lru_cache
+from pathlib import Path
+
+from ligafab.errors import LigafabError
+
+C_ROOT = Path(__file__).resolve().parent / "c"
+INCLUDE = C_ROOT / "include"
+COMMON = C_ROOT / "common"
+MODELS = C_ROOT / "models"
+
+CFLAGS = ["-std=c99", "-O2", "-fPIC", "-Wall", "-Wextra", "-Werror", "-fno-math-errno"]
+
+
+class BuildError(LigafabError):
+    pass
+
+
+def cache_root() -> Path:
+    return Path(os.environ.get("LIGAFAB_CACHE", Path.home() / ".cache" / "ligafab"))
+
+
+def compiler() -> str:
+    cc = os.environ.get("CC") or shutil.which("cc") or shutil.which("gcc")
+    if not cc:
+        raise BuildError("no C compiler found: install gcc (Debian package build-essential) or set CC")
+    return cc
+
+
+def core_sources() -> list[Path]:
+    """Every model's core.c (the physics) and the common helpers, in a stable order."""
+    return sorted(COMMON.glob("*.c")) + sorted(MODELS.glob("*/core.c"))
+
+
+def source_digest(paths: list[Path], extra: list[str]) -> str:
+    """SHA-256 over the given files, every header they can include, and the build flags."""
+    h = hashlib.sha256()
+    headers = sorted(INCLUDE.glob("*.h")) + sorted(MODELS.glob("*/*.h")) + sorted(COMMON.glob("*.h"))
+    for path in sorted(set(paths) | set(headers)):
+        h.update(str(path.relative_to(C_ROOT)).encode())
+        h.update(b"\0")
+        h.update(path.read_bytes())
+        h.update(b"\0")
+    h.update(" ".join(extra).encode())
+    return h.hexdigest()
+
+
+def compile_shared(sources: list[Path], output: Path, include_dirs: list[Path],
+                   extra_flags: list[str] = ()) -> None:
+    """Compile and link `sources` into the shared object `output` (atomically)."""
+    output.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{output.name}.", suffix=".tmp", dir=output.parent)
+    os.close(fd)
+    cmd = [compiler(), *CFLAGS, *extra_flags, "-shared",
+           *[f"-I{d}" for d in include_dirs], *map(str, sources), "-o", tmp, "-lm"]
+    try:
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+        if proc.returncode != 0:
+            raise BuildError(f"C build failed ({' '.join(cmd)}):\n{proc.stderr.strip()}")
+        os.replace(tmp, output)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
+def library_path() -> Path:
+    sources = core_sources()
+    includes = [INCLUDE, COMMON, *sorted(p for p in MODELS.iterdir() if p.is_dir())]
+    digest = source_digest(sources, CFLAGS)
+    path = cache_root() / "lib" / digest[:16] / "libligafab_models.so"
+    if not path.exists():
+        compile_shared(sources, path, includes)
+    return path
+
+
+@lru_cache(maxsize=1)
+def library() -> ctypes.CDLL:
+    """The compiled model library (built on first use)."""
+    return ctypes.CDLL(str(library_path()))
+
+
+if __name__ == "__main__":
+    print(library_path())
