@@ -1,1 +1,1 @@
-"""ligafab.process"""
+"""ligafab.process: recipe and design loading (units via pint), traveler, plating, stress, rules."""

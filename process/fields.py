@@ -1,0 +1,369 @@
+"""Field declarations: one table per document section drives parsing, validation and JSON Schema.
+
+Each section becomes a frozen dataclass whose attribute names are the YAML keys. Quantity fields
+hold plain floats in SI base units (docs/CONTRIBUTING.md). Every record remembers the file and the
+line of each of its keys (`record.line_of("key")`, `record.where("key")`) for messages.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from ligafab.errors import InputError
+from ligafab.process.units import DIMENSIONS, QUANTITY_PATTERN, UnitProblem, format_si, parse_quantity
+from ligafab.process.yamlsrc import Map, Node, Scalar, Seq, describe
+
+_MISSING = object()
+
+
+@dataclass(frozen=True)
+class Context:
+    file: str
+
+
+def _fail(ctx: Context, node_or_line, path: str, message: str, allowed: str | None = None):
+    line = node_or_line if isinstance(node_or_line, int) or node_or_line is None else node_or_line.line
+    raise InputError(message, file=ctx.file, line=line, field=path or None, allowed=allowed)
+
+
+class Kind:
+    """How one value is read from YAML and described in JSON Schema."""
+
+    def parse(self, node: Node, ctx: Context, path: str) -> Any:
+        raise NotImplementedError
+
+    def schema(self, defs: dict) -> dict:
+        raise NotImplementedError
+
+    def allowed(self) -> str:
+        raise NotImplementedError
+
+    def _scalar(self, node: Node, ctx: Context, path: str) -> Any:
+        if not isinstance(node, Scalar):
+            _fail(ctx, node, path, f"expected {self.allowed()}, got {describe(node)}", self.allowed())
+        return node.value
+
+
+class Text(Kind):
+    def __init__(self, choices: tuple[str, ...] | None = None, nullable: bool = False):
+        self.choices, self.nullable = choices, nullable
+
+    def allowed(self):
+        if self.choices:
+            return "one of " + ", ".join(repr(c) for c in self.choices)
+        return "text" + (" or null" if self.nullable else "")
+
+    def parse(self, node, ctx, path):
+        value = self._scalar(node, ctx, path)
+        if self.nullable and (value is None or value is False):
+            return None
+        if isinstance(value, bool) or value is None:
+            _fail(ctx, node, path, f"expected {self.allowed()}, got {describe(node)}", self.allowed())
+        if isinstance(value, (int, float)) and not self.choices:
+            value = str(value)  # "4" as a tool name is still text
+        if not isinstance(value, str):
+            _fail(ctx, node, path, f"expected {self.allowed()}, got {describe(node)}", self.allowed())
+        value = value.strip()
+        if self.choices and value not in self.choices:
+            _fail(ctx, node, path, f"{value!r} is not allowed", self.allowed())
+        if not value and not self.nullable:
+            _fail(ctx, node, path, "must not be empty", self.allowed())
+        return value
+
+    def schema(self, defs):
+        out: dict = {"type": ["string", "null", "boolean"] if self.nullable else "string"}
+        if self.choices:
+            out["enum"] = list(self.choices)
+        elif not self.nullable:
+            out["minLength"] = 1
+        return out
+
+
+class Flag(Kind):
+    def allowed(self):
+        return "true or false"
+
+    def parse(self, node, ctx, path):
+        value = self._scalar(node, ctx, path)
+        if not isinstance(value, bool):
+            _fail(ctx, node, path, f"expected true or false, got {describe(node)}", self.allowed())
+        return value
+
+    def schema(self, defs):
+        return {"type": "boolean"}
+
+
+class Integer(Kind):
+    def __init__(self, minimum: int | None = None, maximum: int | None = None):
+        self.minimum, self.maximum = minimum, maximum
+
+    def allowed(self):
+        lo = "" if self.minimum is None else f" >= {self.minimum}"
+        hi = "" if self.maximum is None else f" <= {self.maximum}"
+        return "a whole number" + lo + ("," if lo and hi else "") + hi
+
+    def parse(self, node, ctx, path):
+        value = self._scalar(node, ctx, path)
+        if isinstance(value, bool) or not isinstance(value, int):
+            _fail(ctx, node, path, f"expected {self.allowed()}, got {describe(node)}", self.allowed())
+        if (self.minimum is not None and value < self.minimum) or \
+                (self.maximum is not None and value > self.maximum):
+            _fail(ctx, node, path, f"{value} is out of range", self.allowed())
+        return value
+
+    def schema(self, defs):
+        out: dict = {"type": "integer"}
+        if self.minimum is not None:
+            out["minimum"] = self.minimum
+        if self.maximum is not None:
+            out["maximum"] = self.maximum
+        return out
+
+
+class Quantity(Kind):
+    """A number with a unit of one dimension, returned in SI base units.
+
+    `lower`/`upper` are SI bounds; `open_lower` makes the lower bound exclusive (sizes: > 0).
+    """
+
+    def __init__(self, dimension: str, lower: float | None = None, upper: float | None = None,
+                 open_lower: bool = False, open_upper: bool = False, unit: str | None = None):
+        if dimension not in DIMENSIONS:
+            raise ValueError(dimension)
+        self.dimension, self.lower, self.upper = dimension, lower, upper
+        self.open_lower, self.open_upper = open_lower, open_upper
+        self.unit = unit or DIMENSIONS[dimension][1].split(" ", 1)[-1] if dimension != "dimensionless" else ""
+
+    def _show(self, value: float) -> str:
+        if self.dimension == "dimensionless":
+            return f"{value:g}"
+        if self.dimension == "angle":
+            return f"{math.degrees(value):g} deg"
+        if self.dimension == "temperature":
+            return format_si(value, "degC")
+        return format_si(value, self.unit)
+
+    def allowed(self):
+        name = self.dimension.replace("_", " ")
+        text = f"a {name}" if self.dimension != "dimensionless" else "a number (or percentage)"
+        example = DIMENSIONS[self.dimension][1]
+        bounds = []
+        if self.lower is not None:
+            bounds.append(("> " if self.open_lower else ">= ") + self._show(self.lower))
+        if self.upper is not None:
+            bounds.append(("< " if self.open_upper else "<= ") + self._show(self.upper))
+        if bounds:
+            text += " " + " and ".join(bounds)
+        return text + f", e.g. '{example}'"
+
+    def parse(self, node, ctx, path):
+        value = self._scalar(node, ctx, path)
+        if isinstance(value, bool) or value is None:
+            _fail(ctx, node, path, f"expected {self.allowed()}, got {describe(node)}", self.allowed())
+        if isinstance(value, (int, float)):
+            if self.dimension != "dimensionless" and not (value == 0 and self.lower == 0 and
+                                                          not self.open_lower):
+                _fail(ctx, node, path, f"{value!r} has no unit", self.allowed())
+            number = float(value)
+            if not math.isfinite(number):
+                _fail(ctx, node, path, f"{value!r} is not a finite number", self.allowed())
+        elif isinstance(value, str):
+            try:
+                number = parse_quantity(value, self.dimension)
+            except UnitProblem as exc:
+                _fail(ctx, node, path, str(exc), self.allowed())
+        else:
+            _fail(ctx, node, path, f"expected {self.allowed()}, got {describe(node)}", self.allowed())
+        self.check_bounds(number, ctx, node, path)
+        return number
+
+    def check_bounds(self, number, ctx, node, path):
+        too_low = self.lower is not None and (number <= self.lower if self.open_lower else number < self.lower)
+        too_high = self.upper is not None and (number >= self.upper if self.open_upper else number > self.upper)
+        if too_low or too_high:
+            shown = self._show(number)
+            kind = "zero or negative" if too_low and self.lower == 0 else "out of range"
+            _fail(ctx, node, path, f"{shown} is {kind}", self.allowed())
+
+    def schema(self, defs):
+        description = self.allowed()
+        if self.dimension == "dimensionless":
+            return {"description": description,
+                    "anyOf": [{"type": "number"}, {"type": "string", "pattern": r"^\s*[-+]?[\d.]+([eE][-+]?\d+)?\s*(%|percent)?\s*$"}]}
+        out = {"type": "string", "pattern": QUANTITY_PATTERN, "description": description}
+        if self.lower == 0 and not self.open_lower:
+            return {"description": description, "anyOf": [out, {"const": 0}]}
+        return out
+
+
+class Vector(Kind):
+    def __init__(self, item: Kind, length: int):
+        self.item, self.length = item, length
+
+    def allowed(self):
+        return f"a list of {self.length} values, each {self.item.allowed()}"
+
+    def parse(self, node, ctx, path):
+        if not isinstance(node, Seq) or len(node.items) != self.length:
+            got = f"{len(node.items)} items" if isinstance(node, Seq) else describe(node)
+            _fail(ctx, node, path, f"expected {self.length} values, got {got}", self.allowed())
+        return tuple(self.item.parse(n, ctx, f"{path}[{i}]") for i, n in enumerate(node.items))
+
+    def schema(self, defs):
+        return {"type": "array", "items": self.item.schema(defs),
+                "minItems": self.length, "maxItems": self.length}
+
+
+class ListOf(Kind):
+    def __init__(self, item: Kind, min_items: int = 0):
+        self.item, self.min_items = item, min_items
+
+    def allowed(self):
+        least = f" (at least {self.min_items})" if self.min_items else ""
+        return f"a list{least} of {self.item.allowed()}"
+
+    def parse(self, node, ctx, path):
+        if not isinstance(node, Seq):
+            _fail(ctx, node, path, f"expected a list, got {describe(node)}", self.allowed())
+        if len(node.items) < self.min_items:
+            _fail(ctx, node, path, f"needs at least {self.min_items} item(s)", self.allowed())
+        return tuple(self.item.parse(n, ctx, f"{path}[{i}]") for i, n in enumerate(node.items))
+
+    def schema(self, defs):
+        out = {"type": "array", "items": self.item.schema(defs)}
+        if self.min_items:
+            out["minItems"] = self.min_items
+        return out
+
+
+class MapOf(Kind):
+    """A mapping from free names (layer names, resist names) to values."""
+
+    def __init__(self, item: Kind, min_items: int = 0):
+        self.item, self.min_items = item, min_items
+
+    def allowed(self):
+        return f"a mapping of names to {self.item.allowed()}"
+
+    def parse(self, node, ctx, path):
+        if not isinstance(node, Map):
+            _fail(ctx, node, path, f"expected a mapping, got {describe(node)}", self.allowed())
+        if len(node.items) < self.min_items:
+            _fail(ctx, node, path, f"needs at least {self.min_items} entr(y/ies)", self.allowed())
+        out = {}
+        for key, (key_line, child) in node.items.items():
+            out[key] = self.item.parse(child, ctx, f"{path}.{key}")
+        return out
+
+    def schema(self, defs):
+        out = {"type": "object", "additionalProperties": self.item.schema(defs)}
+        if self.min_items:
+            out["minProperties"] = self.min_items
+        return out
+
+
+@dataclass(frozen=True)
+class Field:
+    name: str
+    kind: Kind
+    doc: str = ""
+    required: bool = True
+    default: Any = None
+
+
+class Record:
+    """Base of every loaded section: where each key came from."""
+
+    def line_of(self, key: str | None = None) -> int | None:
+        """Line of `key` in this record (the record's own line when absent or None)."""
+        return self._lines.get(key, self._line) if key else self._line
+
+    def where(self, key: str | None = None) -> str:
+        return f"{self._file}:{self.line_of(key)}"
+
+    @property
+    def file(self) -> str:
+        return self._file
+
+
+class Section(Kind):
+    """A mapping with declared keys; unknown keys and missing required keys are errors."""
+
+    registry: dict[str, "Section"] = {}
+
+    def __init__(self, name: str, fields: list[Field], doc: str = "", check=None,
+                 extra_attributes: tuple[str, ...] = ()):
+        self.name, self.fields, self.doc, self.check = name, fields, doc, check
+        self.by_name = {f.name: f for f in fields}
+        attrs = [(f.name, Any, dataclasses.field(default=None)) for f in fields]
+        attrs += [(a, Any, dataclasses.field(default=None, compare=False)) for a in extra_attributes]
+        attrs += [("_file", str, dataclasses.field(default="", repr=False, compare=False)),
+                  ("_line", int, dataclasses.field(default=0, repr=False, compare=False)),
+                  ("_lines", dict, dataclasses.field(default_factory=dict, repr=False, compare=False))]
+        self.cls = dataclasses.make_dataclass(name, attrs, bases=(Record,), frozen=True)
+        self.cls.__module__ = "ligafab.process.recipes"
+        self.cls.__doc__ = doc
+        Section.registry[name] = self
+
+    def allowed(self):
+        keys = ", ".join(f.name + ("" if f.required else "?") for f in self.fields)
+        return f"a mapping with keys {keys}"
+
+    def parse(self, node, ctx, path, extra: dict | None = None):
+        if not isinstance(node, Map):
+            _fail(ctx, node, path, f"expected a mapping, got {describe(node)}", self.allowed())
+        for key, (key_line, _) in node.items.items():
+            if key not in self.by_name:
+                _fail(ctx, key_line, _join(path, key), f"unknown key {key!r}",
+                      "keys " + ", ".join(self.by_name))
+        values, lines = {}, {}
+        for f in self.fields:
+            if f.name in node.items:
+                key_line, child = node.items[f.name]
+                lines[f.name] = key_line
+                values[f.name] = f.kind.parse(child, ctx, _join(path, f.name))
+            elif f.required:
+                _fail(ctx, node, _join(path, f.name), f"missing required key {f.name!r}"
+                      + (f" ({f.doc})" if f.doc else ""), f.kind.allowed())
+            else:
+                values[f.name] = f.default
+        record = self.cls(**values, **(extra or {}), _file=ctx.file, _line=node.line, _lines=lines)
+        if self.check is not None:
+            self.check(record, ctx, path)
+        return record
+
+    def schema(self, defs):
+        if self.name not in defs:
+            defs[self.name] = {}  # placeholder against recursion
+            defs[self.name] = self.object_schema(defs)
+        return {"$ref": f"#/$defs/{self.name}"}
+
+    def object_schema(self, defs) -> dict:
+        props = {}
+        for f in self.fields:
+            sub = dict(f.kind.schema(defs))
+            if f.doc:
+                if "$ref" in sub:
+                    sub = {"allOf": [sub], "description": f.doc}
+                else:
+                    sub["description"] = f.doc + (f" ({sub['description']})" if "description" in sub else "")
+            props[f.name] = sub
+        out = {"type": "object", "properties": props, "additionalProperties": False}
+        required = [f.name for f in self.fields if f.required]
+        if required:
+            out["required"] = required
+        if self.doc:
+            out["description"] = self.doc
+        return out
+
+
+def _join(path: str, key: str) -> str:
+    return f"{path}.{key}" if path else key
+
+
+def fail(record: Record, key: str | None, message: str, allowed: str | None = None, path: str = ""):
+    """Raise InputError at `record`'s key (used by cross-field checks)."""
+    raise InputError(message, file=record.file, line=record.line_of(key),
+                     field=_join(path, key) if key else (path or None), allowed=allowed)

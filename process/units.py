@@ -1,0 +1,127 @@
+"""One shared pint UnitRegistry and the quantity parser behind every recipe field.
+
+Recipes state explicit units ("20 um", "50 A/m^2", "40 degC"); the loaders convert them to plain
+floats in SI base units (docs/CONTRIBUTING.md, units contract).
+"""
+from __future__ import annotations
+
+import math
+import re
+from fractions import Fraction
+from functools import lru_cache
+
+import pint
+
+UREG = pint.UnitRegistry()
+UREG.formatter.default_format = "~"
+
+# name -> (reference SI unit, example shown in messages and the schema)
+DIMENSIONS: dict[str, tuple[str, str]] = {
+    "length": ("m", "20 um"),
+    "area": ("m^2", "1.8 cm^2"),
+    "volume": ("m^3", "4 L"),
+    "second_moment": ("m^4", "2500 um^4"),
+    "time": ("s", "30 min"),
+    "current": ("A", "0.3 A"),
+    "temperature": ("K", "40 degC"),
+    "mass": ("kg", "0.1 mg"),
+    "pressure": ("Pa", "195 GPa"),
+    "angle": ("rad", "30 deg"),
+    "current_density": ("A/m^2", "50 A/m^2"),
+    "concentration": ("kg/m^3", "320 g/L"),
+    "density": ("kg/m^3", "8.908 g/cm^3"),
+    "dose": ("J/m^2", "600 mJ/cm^2"),
+    "acceleration": ("m/s^2", "9.8 m/s^2"),
+    "velocity": ("m/s", "100 um/s"),
+    "voltage": ("V", "20 V"),
+    "power": ("W", "2 W"),
+    "dimensionless": ("", "97 %"),
+}
+
+_NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+QUANTITY_PATTERN = rf"^\s*{_NUMBER}\s*[^\s\d.+-].*$"
+_QUANTITY_RE = re.compile(rf"^\s*({_NUMBER})\s*(.*?)\s*$")
+SIGNIFICANT_DIGITS = 12  # strips conversion noise: "20 um" -> 2e-05 exactly
+
+
+class UnitProblem(ValueError):
+    """A text that is not a number with a unit of the wanted dimension (message says why)."""
+
+
+def tidy(value: float) -> float:
+    """Round away binary conversion noise (320 g/L -> 320.0, not 319.99999999999994)."""
+    if value == 0 or not math.isfinite(value):
+        return float(value)
+    return float(f"{value:.{SIGNIFICANT_DIGITS}g}")
+
+
+@lru_cache(maxsize=4096)
+def _reference(dimension: str):
+    unit = DIMENSIONS[dimension][0]
+    return UREG.Quantity(1.0, unit) if unit else UREG.Quantity(1.0)
+
+
+@lru_cache(maxsize=8192)
+def parse_quantity(text: str, dimension: str) -> float:
+    """'20 um' with dimension 'length' -> 2e-05 (SI base units). Raises UnitProblem."""
+    example = DIMENSIONS[dimension][1]
+    match = _QUANTITY_RE.match(text)
+    if not match:
+        raise UnitProblem(f"{text!r} is not a number followed by a unit (e.g. '{example}')")
+    number, unit = float(match.group(1)), match.group(2)
+    if not math.isfinite(number):
+        raise UnitProblem(f"{text!r} is not a finite number")
+    if not unit:
+        if dimension == "dimensionless":
+            return tidy(number)
+        raise UnitProblem(f"{text!r} has no unit (a {dimension.replace('_', ' ')}, e.g. '{example}')")
+    try:
+        quantity = UREG.Quantity(number, unit)
+    except Exception as exc:  # pint raises many types for unknown or malformed units
+        raise UnitProblem(f"unknown unit {unit!r} ({type(exc).__name__})") from None
+    reference = _reference(dimension)
+    is_angle = _is_angle(quantity)
+    if quantity.dimensionality != reference.dimensionality or \
+            (dimension == "angle") != is_angle:
+        raise UnitProblem(f"{unit!r} is not a unit of {dimension.replace('_', ' ')} (e.g. '{example}')")
+    try:
+        if dimension == "temperature":
+            value = quantity.to("K").magnitude
+        else:
+            value = (quantity / reference).to("").magnitude if dimension != "angle" else \
+                _snap_to_pi_fraction(quantity.to("rad").magnitude)
+    except Exception as exc:
+        raise UnitProblem(f"cannot convert {text!r}: {exc}") from None
+    value = float(value)
+    if not math.isfinite(value):
+        raise UnitProblem(f"{text!r} is out of range")
+    return value if dimension == "angle" else tidy(value)
+
+
+def _snap_to_pi_fraction(radians: float) -> float:
+    """210 deg -> 7*pi/6 exactly as Python computes it, so angles compare equal to p*pi/q."""
+    ratio = Fraction(radians / math.pi).limit_denominator(720)
+    if abs(float(ratio) * math.pi - radians) <= 1e-12 * max(1.0, abs(radians)):
+        return ratio.numerator * math.pi / ratio.denominator
+    return radians
+
+
+def _is_angle(quantity) -> bool:
+    try:
+        return any(str(name) in ("radian", "steradian") for name in
+                   quantity.to_base_units().units._units)
+    except Exception:
+        return False
+
+
+def format_si(value: float, unit: str, digits: int = 4) -> str:
+    """2e-05 (SI base) shown in `unit` with `digits` significant digits: '20 um'."""
+    if unit == "degC":
+        return f"{value - 273.15:.{digits}g} degC"
+    scaled = UREG.Quantity(value, _base_unit(unit)).to(unit).magnitude
+    return f"{scaled:.{digits}g} {unit}"
+
+
+@lru_cache(maxsize=256)
+def _base_unit(unit: str) -> str:
+    return str(UREG.Quantity(1.0, unit).to_base_units().units)
