@@ -1,0 +1,94 @@
+/*
+ * model.c - ThermalActuator: the lf_model contract (lf_model.h) on top of core.c.
+ *
+ * State: the half-beam temperature field (ta_solver). Initialization starts from T_ambient
+ * everywhere; every step advances the field implicitly (stable for any h) with I held, then the
+ * outputs are recomputed from the field and the current inputs I, d (direct feedthrough of I to
+ * P, V and of d to F).
+ */
+#include <math.h>
+
+#include "lf_model.h"
+#include "model_vars.h"
+#include "core.h"
+
+static void params_from_vars(ta_params *p, const struct lf_vars *v)
+{
+    p->L = v->L;
+    p->w = v->w;
+    p->h = v->h;
+    p->beta = v->beta;
+    p->gap = v->gap;
+    p->T_ambient = v->T_ambient;
+    p->E = v->E;
+    p->n_pairs = v->n_pairs;
+    p->n_elements = v->n_elements;
+    p->conservative = v->conservative != 0;
+    p->temperature_dependent = v->temperature_dependent != 0;
+}
+
+static lf_status write_outputs(ta_solver *s, struct lf_vars *v, const lf_logger *log)
+{
+    double out[TA_NOUT];
+    lf_status st = ta_solver_outputs(s, v->I, v->d, out, log);
+    if (st >= LF_DISCARD)
+        return LF_ERROR; /* non-finite or out-of-range input */
+    v->d_free = out[TA_OUT_D_FREE];
+    v->F_blocked = out[TA_OUT_F_BLOCKED];
+    v->F = out[TA_OUT_F];
+    v->T_max = out[TA_OUT_T_MAX];
+    v->P = out[TA_OUT_P];
+    v->V = out[TA_OUT_V];
+    v->R = out[TA_OUT_R];
+    return st;
+}
+
+lf_status lf_model_create(void **state, struct lf_vars *v, const lf_logger *log)
+{
+    ta_params p;
+    ta_solver *s = NULL;
+    lf_status st, so;
+
+    *state = NULL;
+    params_from_vars(&p, v);
+    st = ta_solver_create(&s, &p, log);
+    if (s == NULL)
+        return LF_ERROR;
+    so = write_outputs(s, v, log);
+    if (so >= LF_DISCARD) {
+        ta_solver_free(s);
+        return LF_ERROR;
+    }
+    *state = s;
+    return lf_worst(st, so);
+}
+
+lf_status lf_model_outputs(void *state, struct lf_vars *v, const lf_logger *log)
+{
+    if (state == NULL)
+        return lf_log(log, LF_ERROR, "ThermalActuator: not initialized");
+    return write_outputs((ta_solver *)state, v, log);
+}
+
+lf_status lf_model_step(void *state, struct lf_vars *v, double t, double h, const lf_logger *log)
+{
+    ta_solver *s = (ta_solver *)state;
+    lf_status st;
+
+    (void)t;
+    if (s == NULL)
+        return lf_log(log, LF_ERROR, "ThermalActuator: not initialized");
+    if (!isfinite(v->I))
+        return lf_log(log, LF_ERROR, "I = %g A: the current must be finite", v->I);
+    if (!isfinite(v->d))
+        return lf_log(log, LF_ERROR, "d = %g m: the yoke displacement must be finite", v->d);
+    st = ta_solver_step(s, v->I, h, log); /* LF_DISCARD leaves the field at t */
+    if (st >= LF_DISCARD)
+        return st;
+    return lf_worst(st, write_outputs(s, v, log));
+}
+
+void lf_model_destroy(void *state)
+{
+    ta_solver_free((ta_solver *)state);
+}

@@ -1,0 +1,335 @@
+"""Electrothermal V-beam actuator set (dissertation ch. 3.2-3.3, 4.1, 4.3): the Python face of the
+ThermalActuator C core (fmus/c/models/thermal_actuator/core.c), vectorised over operating points.
+
+All quantities are SI (m, A, N, W, V, Ohm, K, rad). One actuator set is `n_pairs` identical V-beams
+sharing two anchors; the current splits equally over the pairs.
+
+    >>> vb = VBeam(L=3.3e-3, w=10e-6, h=40e-6, beta=math.radians(3), gap=2e-6, conservative=False)
+    >>> r = steady(vb, 0.485)          # r.d_free ~ 70.2e-6 m, r.P ~ 0.25 W, r.T_max ~ 590 K
+    >>> force(vb, 0.485, 35e-6)        # ~ 13.5e-3 N
+"""
+from __future__ import annotations
+
+import ctypes
+import math
+from dataclasses import dataclass, fields
+from functools import lru_cache
+
+import numpy as np
+
+from ligafab.fmus import build
+from ligafab.fmus._native import MessageSink
+
+OUTPUTS = ("d_free", "F_blocked", "F", "T_max", "P", "V", "R", "dL1", "dL2")
+NOUT = len(OUTPUTS)
+
+_DP = ctypes.POINTER(ctypes.c_double)
+
+
+class _Params(ctypes.Structure):
+    # mirrors struct ta_params in core.h (field order is the ABI)
+    _fields_ = [("L", ctypes.c_double), ("w", ctypes.c_double), ("h", ctypes.c_double),
+                ("beta", ctypes.c_double), ("gap", ctypes.c_double),
+                ("T_ambient", ctypes.c_double), ("E", ctypes.c_double),
+                ("n_pairs", ctypes.c_int), ("n_elements", ctypes.c_int),
+                ("conservative", ctypes.c_int), ("temperature_dependent", ctypes.c_int)]
+
+
+@lru_cache(maxsize=1)
+def _lib() -> ctypes.CDLL:
+    lib = build.library()
+    P = ctypes.POINTER(_Params)
+    log = ctypes.c_void_p
+    sigs = {
+        "ta_check": [P, log],
+        "ta_default_elements": [],
+        "ta_nodes": [P],
+        "ta_steady_profile": [P, ctypes.c_double, _DP, log],
+        "ta_evaluate": [P, _DP, ctypes.c_double, ctypes.c_double, _DP, log],
+        "ta_steady_batch": [P, ctypes.c_size_t, _DP, _DP, _DP, log],
+        "ta_current_for_temperature": [P, ctypes.c_double, _DP, log],
+        "ta_step": [P, _DP, ctypes.c_double, ctypes.c_double, log],
+        "ta_simulate": [P, _DP, ctypes.c_size_t, _DP, _DP, _DP, _DP, log],
+        "ta_bench_step": [P, ctypes.c_double, ctypes.c_double, ctypes.c_long, _DP],
+    }
+    for name, argtypes in sigs.items():
+        fn = getattr(lib, name)
+        fn.argtypes = argtypes
+        fn.restype = ctypes.c_int
+    return lib
+
+
+def default_elements() -> int:
+    """Default number of elements per half beam of the C model."""
+    return int(_lib().ta_default_elements())
+
+
+@dataclass(frozen=True)
+class VBeam:
+    """One actuator set of `n_pairs` V-beams (SI units; `beta` in rad).
+
+    L: full along-beam length between the anchors; w: in-plane width; h: thickness; gap: air gap
+    to the substrate; n_elements: elements per half beam (even, >= 4; None = the C default);
+    conservative: d/dx(k dT/dx) (True) or the dissertation's k(T) d2T/dx2 (False);
+    temperature_dependent: eqs 3.17, 3.18, 3.21 (True) or constant table 3.1 values (False).
+    Non-physical values raise ValueError naming the field; values outside what the dissertation
+    backs (beta < 3 deg, h outside 5-60 um, gap outside 2-6 um) warn (ModelWarning).
+    """
+    L: float = 3.3e-3
+    w: float = 10e-6
+    h: float = 40e-6
+    beta: float = math.radians(3.0)
+    gap: float = 2e-6
+    n_pairs: int = 1
+    n_elements: int | None = None
+    T_ambient: float = 298.0
+    conservative: bool = True
+    temperature_dependent: bool = True
+    E: float = 195e9
+
+    def __post_init__(self):
+        if self.n_elements is None:
+            object.__setattr__(self, "n_elements", default_elements())
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if f.name in ("n_pairs", "n_elements"):
+                if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
+                    raise ValueError(f"{f.name} = {v!r} must be an integer")
+                if not -2**31 < int(v) < 2**31:
+                    raise ValueError(f"{f.name} = {v!r} is out of range")
+            elif f.name in ("conservative", "temperature_dependent"):
+                if not isinstance(v, (bool, np.bool_)):
+                    raise ValueError(f"{f.name} = {v!r} must be a bool")
+            else:
+                try:
+                    float(v)
+                except (TypeError, ValueError):
+                    raise ValueError(f"{f.name} = {v!r} must be a number") from None
+        sink = MessageSink()
+        status = _lib().ta_check(ctypes.byref(self._c()), sink.ref)
+        sink.raise_or_warn(status, stacklevel=4)
+
+    def _c(self) -> _Params:
+        return _Params(float(self.L), float(self.w), float(self.h), float(self.beta),
+                       float(self.gap), float(self.T_ambient), float(self.E), int(self.n_pairs),
+                       int(self.n_elements), int(bool(self.conservative)),
+                       int(bool(self.temperature_dependent)))
+
+    @property
+    def x(self) -> np.ndarray:
+        """Node positions along one half beam, anchor (0) to yoke (L/2), m."""
+        return np.linspace(0.0, 0.5 * self.L, int(self.n_elements) + 1)
+
+
+@dataclass(frozen=True)
+class Result:
+    """Outputs at each operating point (arrays of the broadcast shape of the inputs)."""
+    d_free: np.ndarray     # free yoke displacement, m (eq 3.10)
+    F_blocked: np.ndarray  # blocked force of the set, N (eq 3.12 secant form, x n_pairs)
+    F: np.ndarray          # net force of the set at the imposed displacement d, N (eq 3.15)
+    T_max: np.ndarray      # peak beam temperature, K
+    P: np.ndarray          # electrical power, W (eq 4.1)
+    V: np.ndarray          # voltage across the set, V
+    R: np.ndarray          # resistance of the set, Ohm
+    dL1: np.ndarray        # elongation of the anchor quarter, m (eq 3.4)
+    dL2: np.ndarray        # elongation of the yoke quarter, m (eq 3.8)
+
+
+def _as_array(name: str, value) -> np.ndarray:
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number or an array of numbers, got {value!r}") from None
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} must be finite (got NaN or infinity)")
+    return a
+
+
+def _ptr(a: np.ndarray):
+    return a.ctypes.data_as(_DP)
+
+
+def _result(rows: np.ndarray, shape) -> Result:
+    return Result(*(rows[:, j].reshape(shape) for j in range(NOUT)))
+
+
+def _check_vbeam(vbeam) -> None:
+    if not isinstance(vbeam, VBeam):
+        raise ValueError(f"vbeam must be a VBeam, got {type(vbeam).__name__}")
+
+
+def steady(vbeam: VBeam, current, d=0.0) -> Result:
+    """Steady state at total current(s) `current` (A); F is the force at yoke displacement `d` (m).
+    `current` and `d` broadcast against each other."""
+    _check_vbeam(vbeam)
+    cur, dd = np.broadcast_arrays(_as_array("current", current), _as_array("d", d))
+    shape = cur.shape
+    cur = np.ascontiguousarray(cur.ravel(), dtype=float)
+    dd = np.ascontiguousarray(dd.ravel(), dtype=float)
+    out = np.empty((cur.size, NOUT))
+    sink = MessageSink()
+    status = _lib().ta_steady_batch(ctypes.byref(vbeam._c()), cur.size, _ptr(cur), _ptr(dd),
+                                    _ptr(out), sink.ref)
+    sink.raise_or_warn(status)
+    return _result(out, shape)
+
+
+def force(vbeam: VBeam, current, d) -> np.ndarray:
+    """Net force of the set (N) at total current `current` (A) and yoke displacement `d` (m)."""
+    return steady(vbeam, current, d).F
+
+
+def profile(vbeam: VBeam, current: float) -> tuple[np.ndarray, np.ndarray]:
+    """Steady temperature along one half beam: (x, T), x from the anchor (0) to the yoke (L/2)."""
+    _check_vbeam(vbeam)
+    cur = float(_as_array("current", current))
+    T = np.empty(int(vbeam.n_elements) + 1)
+    sink = MessageSink()
+    status = _lib().ta_steady_profile(ctypes.byref(vbeam._c()), cur, _ptr(T), sink.ref)
+    sink.raise_or_warn(status)
+    return vbeam.x, T
+
+
+def evaluate(vbeam: VBeam, T, current: float, d: float = 0.0) -> Result:
+    """Outputs from a given half-beam temperature field T (n_elements + 1 nodes, anchor to yoke)."""
+    _check_vbeam(vbeam)
+    T = np.ascontiguousarray(_as_array("T", T), dtype=float)
+    if T.shape != (int(vbeam.n_elements) + 1,):
+        raise ValueError(f"T must have n_elements + 1 = {int(vbeam.n_elements) + 1} values, "
+                         f"got shape {T.shape}")
+    out = np.empty((1, NOUT))
+    sink = MessageSink()
+    status = _lib().ta_evaluate(ctypes.byref(vbeam._c()), _ptr(T),
+                                float(_as_array("current", current)), float(_as_array("d", d)),
+                                _ptr(out), sink.ref)
+    sink.raise_or_warn(status)
+    return _result(out, ())
+
+
+def current_for_temperature(vbeam: VBeam, T_max: float = 600.0) -> float:
+    """Total current (A) whose steady peak beam temperature is `T_max` (K)."""
+    _check_vbeam(vbeam)
+    target = float(_as_array("T_max", T_max))
+    if not target > vbeam.T_ambient:
+        raise ValueError(f"T_max = {target} K must be above T_ambient = {vbeam.T_ambient} K")
+    out = ctypes.c_double()
+    sink = MessageSink()
+    status = _lib().ta_current_for_temperature(ctypes.byref(vbeam._c()), target,
+                                               ctypes.byref(out), sink.ref)
+    sink.raise_or_warn(status)
+    return out.value
+
+
+@dataclass(frozen=True)
+class Transient(Result):
+    t: np.ndarray = None          # times, s
+    T_field: np.ndarray = None    # field at the last time (n_elements + 1 nodes)
+
+
+def transient(vbeam: VBeam, t, current, d=0.0, T0=None) -> Transient:
+    """Transient from field T0 (default: ambient everywhere) at t[0]. Row k holds the outputs at
+    t[k] with inputs current[k], d[k]; current[k] is held from t[k] to t[k+1] (co-simulation
+    semantics). `current` and `d` are scalars or arrays like t."""
+    _check_vbeam(vbeam)
+    t = np.ascontiguousarray(_as_array("t", t), dtype=float).ravel()
+    if t.size < 1 or np.any(np.diff(t) <= 0.0):
+        raise ValueError("t must be a non-empty, strictly increasing array of times")
+    cur = np.ascontiguousarray(np.broadcast_to(_as_array("current", current), t.shape), float)
+    dd = np.ascontiguousarray(np.broadcast_to(_as_array("d", d), t.shape), float)
+    nn = int(vbeam.n_elements) + 1
+    if T0 is None:
+        T = np.full(nn, float(vbeam.T_ambient))
+    else:
+        T = np.array(_as_array("T0", T0), dtype=float)
+        if T.shape != (nn,):
+            raise ValueError(f"T0 must have n_elements + 1 = {nn} values, got shape {T.shape}")
+    out = np.empty((t.size, NOUT))
+    sink = MessageSink()
+    status = _lib().ta_simulate(ctypes.byref(vbeam._c()), _ptr(T), t.size, _ptr(t), _ptr(cur),
+                                _ptr(dd), _ptr(out), sink.ref)
+    sink.raise_or_warn(status)
+    cols = {name: out[:, j] for j, name in enumerate(OUTPUTS)}
+    return Transient(**cols, t=t, T_field=T)
+
+
+@dataclass(frozen=True)
+class Curves:
+    """Actuator characteristic vs total current."""
+    current: np.ndarray
+    d_free: np.ndarray
+    F_blocked: np.ndarray
+    F: np.ndarray        # force at the displacement d
+    d: float
+    P: np.ndarray
+    T_max: np.ndarray
+
+
+def curves(vbeam: VBeam, currents=None, d: float = 0.0, T_limit: float = 600.0,
+           n: int = 41) -> Curves:
+    """Displacement, force (blocked and at yoke displacement `d`), power and peak temperature
+    against current. Default currents: n points from 0 to the current that reaches T_limit."""
+    _check_vbeam(vbeam)
+    if currents is None:
+        if not (isinstance(n, (int, np.integer)) and n >= 2):
+            raise ValueError(f"n = {n!r} must be an integer >= 2")
+        currents = np.linspace(0.0, current_for_temperature(vbeam, T_limit), int(n))
+    cur = np.ravel(_as_array("currents", currents))
+    dval = float(_as_array("d", d))
+    r = steady(vbeam, cur, dval)
+    return Curves(cur, r.d_free, r.F_blocked, r.F, dval, r.P, r.T_max)
+
+
+def plot_curves(vbeam: VBeam, currents=None, d: float | None = None, path=None,
+                T_limit: float = 600.0):
+    """Matplotlib figure of the actuator curves: free displacement, blocked force and force at `d`
+    (default: half the free stroke at T_limit), power and peak temperature vs current.
+    Saved to `path` if given; returns the figure."""
+    import matplotlib
+    if path is not None:
+        matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    _check_vbeam(vbeam)
+    if d is None:
+        top = current_for_temperature(vbeam, T_limit)
+        d = 0.5 * float(steady(vbeam, top).d_free)
+    c = curves(vbeam, currents, d=d, T_limit=T_limit)
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(6.0, 8.0))
+    i_ma = c.current * 1e3
+    axes[0].plot(i_ma, c.d_free * 1e6, label="free displacement")
+    axes[0].set_ylabel("displacement (um)")
+    axes[1].plot(i_ma, c.F_blocked * 1e3, label="blocked force")
+    axes[1].plot(i_ma, c.F * 1e3, label=f"force at d = {c.d * 1e6:.3g} um")
+    axes[1].set_ylabel("force (mN)")
+    axes[2].plot(i_ma, c.P * 1e3, label="power (eq 4.1)")
+    axes[2].set_ylabel("power (mW)")
+    tax = axes[2].twinx()
+    tax.plot(i_ma, c.T_max, "r--", label="peak temperature")
+    tax.axhline(T_limit, color="r", lw=0.5)
+    tax.set_ylabel("T_max (K)")
+    axes[2].set_xlabel("current (mA)")
+    for ax in axes:
+        ax.grid(True, lw=0.3)
+        ax.legend(loc="upper left", fontsize=8)
+    tax.legend(loc="lower right", fontsize=8)
+    form = "conservative" if vbeam.conservative else "k(T) d2T/dx2"
+    props = "T-dependent" if vbeam.temperature_dependent else "table 3.1"
+    fig.suptitle(f"V-beam L={vbeam.L * 1e6:.0f} w={vbeam.w * 1e6:.3g} h={vbeam.h * 1e6:.3g} um, "
+                 f"beta={math.degrees(vbeam.beta):.3g} deg, {vbeam.n_pairs} pair(s), {props}, {form}",
+                 fontsize=9)
+    fig.tight_layout()
+    if path is not None:
+        fig.savefig(path, dpi=120)
+    return fig
+
+
+def bench_step(vbeam: VBeam, current: float, h: float, n_steps: int = 20000) -> float:
+    """Mean wall time (s) of one step + output evaluation, timed inside C over n_steps steps with a
+    square-wave current (current for 25 steps, 0 for 25)."""
+    _check_vbeam(vbeam)
+    sec = ctypes.c_double()
+    status = _lib().ta_bench_step(ctypes.byref(vbeam._c()), float(current), float(h),
+                                  int(n_steps), ctypes.byref(sec))
+    if status >= 2:
+        raise ValueError(f"bench step failed with status {status}")
+    return sec.value
