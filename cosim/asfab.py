@@ -311,6 +311,8 @@ def as_fabricated(design: Any, plan: Any = None, geometry: Mapping | None = None
                     f"{eq} ({val * 1e6:g} um from L1, L2, L3, Lg, Lh, gamma)")
             out.set(MP, key, stated, "m", "design", eq)
     out.set(MP, "a", float(get(design, f"{mech}.a")), "m", "design", "prismatic joint thickness")
+    if get(design, f"{mech}.t_p", None) is not None:
+        out.set(MP, "t_p", float(get(design, f"{mech}.t_p")), "m", "design", "platform thickness")
     for key, unit in (("K_theta", "1"), ("E", "Pa"), ("m_p", "kg"), ("m_c", "kg"), ("m_s", "kg"),
                       ("g", "m/s^2")):
         out.set(MP, key, float(get(design, f"{mech}.{key}")), unit, "design")
@@ -325,7 +327,7 @@ def as_fabricated(design: Any, plan: Any = None, geometry: Mapping | None = None
         out.set(MP, "I", float(get(design, f"{mech}.I")), "m^4", "design")
     phis = list(get(design, f"{mech}.phi"))
     for i, phi in enumerate(phis, start=1):
-        out.set(MP, f"phi_{i}", float(phi), "rad", "design", f"limb {i} direction")
+        out.set(MP, f"phi{i}", float(phi), "rad", "design", f"limb {i} direction")
     for key, (lo, hi) in {"slider": ("s_min", "s_max"), "out_of_plane": ("theta1_min", "theta1_max"),
                           "in_plane": ("theta2_min", "theta2_max")}.items():
         lim = get(design, f"{mech}.limits.{key}", None)
@@ -346,7 +348,7 @@ def as_fabricated(design: Any, plan: Any = None, geometry: Mapping | None = None
         out.set(DR, key, out.parameters[MP][key], "m" if key != "gamma" else "1",
                 out.source_of(MP, key))
     for i in range(1, len(phis) + 1):
-        out.set(DR, f"phi_{i}", out.parameters[MP][f"phi_{i}"], "rad", "design")
+        out.set(DR, f"phi{i}", out.parameters[MP][f"phi{i}"], "rad", "design")
     waypoints = list(get(design, "trajectory.waypoints"))
     durations = list(get(design, "trajectory.durations"))
     if len(durations) != len(waypoints) - 1:
@@ -371,7 +373,11 @@ def declared_parameters() -> dict[str, set[str]]:
     out: dict[str, set[str]] = {}
     root = Path(fmus_pkg.__file__).resolve().parent / "c" / "models"
     for path in sorted(root.glob("*/variables.yaml")):
-        doc = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+        try:
+            doc = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+        except (OSError, yaml.YAMLError):
+            continue  # a table being edited: do not filter that model
+
         names = {v["name"] for v in doc.get("variables", []) if v.get("causality") == "parameter"}
         out[str(doc.get("model", path.parent.name))] = names
     return out

@@ -92,3 +92,20 @@ def test_inconsistent_design_is_an_error():
     design["trajectory"]["durations"] = [1.0, 2.0]
     with pytest.raises(LigafabError, match="durations"):
         as_fabricated(design, process=_process())
+
+
+def test_shipped_default_design_with_the_real_loader():
+    from ligafab.cosim.asfab import as_fabricated_parameters, declared_parameters
+    from ligafab.process.recipes import default_design_path, load_design
+    design = load_design(default_design_path())
+    af = as_fabricated(design)
+    ta = af.parameters["ThermalActuator"]
+    # uv-liga-4layer: L2 plates 20 um, the L1 layer beneath is 10 um
+    assert ta["h"] == pytest.approx(20 * um) and ta["gap"] == pytest.approx(10 * um)
+    assert ta["L"] == pytest.approx(design.actuator.beam_length)
+    params = as_fabricated_parameters(design)
+    declared = declared_parameters()
+    for model, names in params.items():
+        if model in declared:
+            assert set(names) <= declared[model]
+    assert params["Manipulator"]["phi2"] == pytest.approx(210 * deg)
