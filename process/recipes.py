@@ -396,7 +396,7 @@ TARGETS = Section("Targets", [
 
 METROLOGY = Section("Metrology", [
     Field("thickness", MapOf(_size("length")), "measured nickel thickness per layer", **_OPT),
-    Field("width_bias", MapOf(Quantity("length")), "measured minus drawn width per layer",
+    Field("width_bias", Quantity("length"), "measured minus drawn line width (all layers)",
           **_OPT),
 ], "Measured values that override the planned ones.")
 
@@ -499,8 +499,7 @@ def _check_design_layers(design, process):
     check(design.mechanism.joints.in_plane, "layer", "mechanism.joints.in_plane")
     check(design.mechanism.platform, "layer", "mechanism.platform")
     for mapping, where in ((design.open_areas, "open_areas"),
-                           (design.metrology and design.metrology.thickness, "metrology.thickness"),
-                           (design.metrology and design.metrology.width_bias, "metrology.width_bias")):
+                           (design.metrology and design.metrology.thickness, "metrology.thickness")):
         for key in (mapping or {}):
             if key not in names:
                 owner = design if where == "open_areas" else design.metrology
@@ -568,3 +567,9 @@ def substrate_is_conductive(process) -> bool:
         return sub.conductive
     return sub.material.lower() in {"cu", "copper", "ni", "nickel", "brass", "steel",
                                     "stainless steel"}
+
+
+def required_mask_tone(resist) -> str:
+    """Mask polarity for plating through the mold (NOTES.md section 5): a positive resist needs
+    the drawn nickel clear ("digitized data clear"), a negative one needs it chrome."""
+    return "digitized data clear" if resist.tone == "positive" else "chrome"

@@ -1,0 +1,242 @@
+"""The process planner: schedule, traveler, stress readings and rule findings of one recipe.
+
+`plan(process, open_areas)` takes the mask open areas as plain numbers (m^2 per layer name) and
+never imports ligafab.layout. Writers: JSON (byte-identical for the same input: sorted keys, fixed
+float precision, no timestamps), CSV, a terminal table and a PNG chart; all written atomically.
+"""
+from __future__ import annotations
+
+import csv
+import hashlib
+import io
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+from ligafab import atomic
+from ligafab.process.findings import Finding, worst
+from ligafab.process.plating import Schedule, plating_schedule
+from ligafab.process.rules import check_process
+from ligafab.process.stress import recipe_stress_tests
+from ligafab.process.traveler import traveler
+
+PLAN_FORMAT = "ligafab.plan/1"
+JSON_DIGITS = 10  # significant digits in JSON numbers
+
+
+@dataclass(frozen=True)
+class Plan:
+    process: object
+    schedule: Schedule
+    traveler: tuple
+    findings: tuple
+    stress: tuple                 # (StressTest, StripResult) pairs
+    open_area_source: str         # "design open_areas", "mask manifest ...", "given"
+    design_name: str | None = None
+
+    @property
+    def layers(self):
+        return self.schedule.layers
+
+    @property
+    def verdict(self) -> str:
+        return "fail" if worst(self.findings) == "error" else "pass"
+
+    @property
+    def errors(self) -> list[Finding]:
+        return [f for f in self.findings if f.severity == "error"]
+
+
+def plan(process, open_areas: dict, *, mask_tones: dict | None = None,
+         manifest_file: str | None = None, open_area_source: str = "given",
+         design_name: str | None = None, source: str | None = None) -> Plan:
+    """Plan a run of `process` for masks with `open_areas` (m^2 per process layer name)."""
+    schedule = plating_schedule(process, open_areas, source)
+    findings = check_process(process, schedule, mask_tones, manifest_file)
+    return Plan(process, schedule, traveler(process, schedule), tuple(findings),
+                tuple(recipe_stress_tests(process)), open_area_source, design_name)
+
+
+def plan_design(design, manifest=None) -> Plan:
+    """Plan a loaded design with its own open areas, or those of a mask manifest."""
+    if manifest is not None:
+        return plan(design.process, manifest.open_areas, mask_tones=manifest.tones,
+                    manifest_file=manifest.path, open_area_source=f"mask manifest {manifest.path}",
+                    design_name=design.name, source=manifest.path)
+    return plan(design.process, design.open_areas, open_area_source="design open_areas",
+                design_name=design.name, source=design.source_path)
+
+
+# ------------------------------------------------------------------------------------- document
+
+def _num(value: float) -> float:
+    return float(f"{value:.{JSON_DIGITS}g}")
+
+
+def layer_row(row) -> dict:
+    return {
+        "name": row.name,
+        "thickness_um": _num(row.nickel_thickness * 1e6),
+        "overplate_um": _num(row.overplate * 1e6),
+        "plated_thickness_um": _num(row.plated_thickness * 1e6),
+        "current_density_A_per_m2": _num(row.current_density),
+        "efficiency": _num(row.efficiency),
+        "rate_um_per_min": _num(row.rate * 60e6),
+        "time_min": _num(row.time / 60),
+        "open_area_cm2": _num(row.open_area * 1e4),
+        "thieves_cm2": _num(row.thieves * 1e4),
+        "fixtures_cm2": _num(row.fixtures * 1e4),
+        "plated_area_cm2": _num(row.plated_area * 1e4),
+        "current_A": _num(row.current),
+        "ampere_hours": _num(row.ampere_hours),
+        "nickel_mass_g": _num(row.nickel_mass * 1e3),
+        "min_anode_area_cm2": _num(row.min_anode_area * 1e4),
+        "strip_current_A": _num(row.strip_current),
+        "strip_ampere_hours": _num(row.strip_ampere_hours),
+    }
+
+
+def _file_digest(path: str | None) -> str | None:
+    try:
+        return hashlib.sha256(Path(path).read_bytes()).hexdigest() if path else None
+    except OSError:
+        return None
+
+
+def plan_document(result: Plan) -> dict:
+    s = result.schedule
+    counts = {sev: sum(f.severity == sev for f in result.findings)
+              for sev in ("error", "warning", "info")}
+    return {
+        "format": PLAN_FORMAT,
+        "process": {"name": result.process.name, "file": result.process.source_path,
+                    "sha256": _file_digest(result.process.source_path)},
+        "design": result.design_name,
+        "open_areas_from": result.open_area_source,
+        "verdict": result.verdict,
+        "layers": [layer_row(row) for row in s.layers],
+        "stress_strip": {"area_cm2": _num(s.strip_area * 1e4), "channel": s.strip_channel},
+        "totals": {
+            "time_min": _num(s.total_time / 60),
+            "time_h": _num(s.total_time / 3600),
+            "ampere_hours": _num(s.total_ampere_hours),
+            "strip_ampere_hours": _num(s.total_strip_ampere_hours),
+            "plating_out_ampere_hours": _num(s.plating_out_ampere_hours),
+            "nickel_mass_g": _num(s.total_nickel_mass * 1e3),
+            "max_current_A": _num(s.max_current),
+            "min_anode_area_cm2": _num(s.min_anode_area * 1e4),
+        },
+        "findings": [f.as_dict() for f in result.findings],
+        "finding_counts": counts,
+        "stress": [{"layer": test.layer, **_rounded(res.as_dict())} for test, res in result.stress],
+        "traveler": [step.as_dict() for step in result.traveler],
+    }
+
+
+def _rounded(obj):
+    if isinstance(obj, float):
+        return _num(obj)
+    if isinstance(obj, dict):
+        return {k: _rounded(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_rounded(v) for v in obj]
+    return obj
+
+
+def plan_json(result: Plan) -> str:
+    return json.dumps(plan_document(result), sort_keys=True, indent=2, ensure_ascii=False) + "\n"
+
+
+CSV_COLUMNS = ("name", "thickness_um", "plated_thickness_um", "current_density_A_per_m2",
+               "efficiency", "rate_um_per_min", "time_min", "plated_area_cm2", "current_A",
+               "ampere_hours", "nickel_mass_g", "min_anode_area_cm2", "strip_current_A")
+
+
+def plan_csv(result: Plan) -> str:
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(CSV_COLUMNS)
+    for row in result.schedule.layers:
+        values = layer_row(row)
+        writer.writerow([values[c] for c in CSV_COLUMNS])
+    return out.getvalue()
+
+
+def plan_table(result: Plan) -> str:
+    """A readable terminal report: schedule, totals, findings."""
+    s = result.schedule
+    head = (f"{'layer':<6}{'target':>8}{'plated':>8}{'j':>7}{'eff':>6}{'time':>9}"
+            f"{'area':>8}{'current':>9}{'A h':>10}{'Ni':>8}{'anode>=':>9}")
+    units = (f"{'':<6}{'um':>8}{'um':>8}{'A/m2':>7}{'%':>6}{'min':>9}"
+             f"{'cm2':>8}{'mA':>9}{'':>10}{'mg':>8}{'cm2':>9}")
+    lines = [f"plating plan: process {result.process.name}"
+             + (f", design {result.design_name}" if result.design_name else "")
+             + f" (open areas: {result.open_area_source})", head, units]
+    for r in s.layers:
+        lines.append(f"{r.name:<6}{r.nickel_thickness * 1e6:>8.3g}{r.plated_thickness * 1e6:>8.3g}"
+                     f"{r.current_density:>7.3g}{r.efficiency * 100:>6.3g}{r.time / 60:>9.1f}"
+                     f"{r.plated_area * 1e4:>8.3g}{r.current * 1e3:>9.3g}{r.ampere_hours:>10.3g}"
+                     f"{r.nickel_mass * 1e6:>8.3g}{r.min_anode_area * 1e4:>9.3g}")
+    lines.append(f"{'total':<6}{'':>8}{'':>8}{'':>7}{'':>6}{s.total_time / 60:>9.1f}{'':>8}"
+                 f"{'':>9}{s.total_ampere_hours:>10.3g}{s.total_nickel_mass * 1e6:>8.3g}"
+                 f"{s.min_anode_area * 1e4:>9.3g}")
+    if s.strip_area:
+        strip_j = s.layers[0].strip_current if s.layers else 0.0
+        lines.append(f"stress strip {s.strip_area * 1e4:.3g} cm^2 on a {s.strip_channel} channel"
+                     + (f": {strip_j * 1e3:.3g} mA, {s.total_strip_ampere_hours:.3g} A h in all"
+                        if strip_j else ""))
+    lines.append(f"run time {s.total_time / 3600:.2f} h plating; {len(result.traveler)} traveler steps")
+    lines.append("findings:")
+    for f in result.findings:
+        if f.severity != "info":
+            lines.append(f"  {f.severity:<7} {f.rule}: {f.message} [{f.location}]")
+    infos = sum(f.severity == "info" for f in result.findings)
+    lines.append(f"  ({infos} checks passed; --json lists them)")
+    lines.append(f"verdict: {result.verdict}")
+    return "\n".join(lines) + "\n"
+
+
+def traveler_text(result: Plan) -> str:
+    lines = []
+    for step in result.traveler:
+        params = ", ".join(f"{k} {v}" for k, v in step.parameters)
+        lines.append(f"{step.number:>3}. [{step.stage}] {step.operation}: {params}")
+    return "\n".join(lines) + "\n"
+
+
+def write_chart(result: Plan, path) -> None:
+    """Gantt-like chart of plating time per layer with the current on a second axis (PNG)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+
+    rows = result.schedule.layers
+    fig = Figure(figsize=(7, 3.5), dpi=100)
+    ax = fig.add_subplot(1, 1, 1)
+    start = 0.0
+    for i, r in enumerate(rows):
+        ax.barh(i, r.time / 3600, left=start / 3600, color="#4a7ebb")
+        ax.text((start + r.time / 2) / 3600, i, f"{r.plated_thickness * 1e6:.3g} um\n"
+                f"{r.current * 1e3:.3g} mA", ha="center", va="center", fontsize=7, color="white")
+        start += r.time
+    ax.set_yticks(range(len(rows)), [r.name for r in rows])
+    ax.invert_yaxis()
+    ax.set_xlabel("cumulative plating time (h)")
+    ax.set_title(f"plating schedule: {result.process.name}", fontsize=10)
+    fig.tight_layout()
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", metadata={"Software": None})
+    atomic.write_bytes(path, buffer.getvalue())
+
+
+def write_outputs(result: Plan, json_path=None, csv_path=None, chart_path=None) -> None:
+    """Build every requested output first, then write each atomically."""
+    texts = []
+    if json_path:
+        texts.append((json_path, plan_json(result)))
+    if csv_path:
+        texts.append((csv_path, plan_csv(result)))
+    for path, text in texts:
+        atomic.write_text(path, text)
+    if chart_path:
+        write_chart(result, chart_path)

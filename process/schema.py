@@ -1,0 +1,48 @@
+"""JSON Schema of the process recipe and the design, generated from the loader's field declarations.
+
+Editors (e.g. VS Code with the YAML extension) validate and complete recipes against these files;
+`ligafab plan --schema DIR` writes them, and the shipped copies live in recipes/schema/.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from ligafab import atomic
+from ligafab.process.recipes import DESIGN, PROCESS
+
+DIALECT = "https://json-schema.org/draft/2020-12/schema"
+SCHEMA_FILES = {"process": "process.schema.json", "design": "design.schema.json"}
+
+
+def _document_schema(section, title: str, ident: str) -> dict:
+    defs: dict = {}
+    body = section.object_schema(defs)
+    return {"$schema": DIALECT, "$id": ident, "title": title, **body,
+            "$defs": dict(sorted(defs.items()))}
+
+
+def process_schema() -> dict:
+    """JSON Schema of a process recipe (recipes/process/*.yaml)."""
+    return _document_schema(PROCESS, "ligafab process recipe", "ligafab:process.schema.json")
+
+
+def design_schema() -> dict:
+    """JSON Schema of a design (recipes/designs/*.yaml)."""
+    return _document_schema(DESIGN, "ligafab design", "ligafab:design.schema.json")
+
+
+def schema_text(kind: str) -> str:
+    schema = process_schema() if kind == "process" else design_schema()
+    return json.dumps(schema, indent=2, sort_keys=True) + "\n"
+
+
+def write_schemas(folder) -> list[Path]:
+    """Write process.schema.json and design.schema.json into `folder` (atomically)."""
+    folder = Path(folder)
+    written = []
+    for kind, name in SCHEMA_FILES.items():
+        path = folder / name
+        atomic.write_text(path, schema_text(kind))
+        written.append(path)
+    return written
