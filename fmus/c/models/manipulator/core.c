@@ -117,8 +117,8 @@ int mp_ik1(const mp_geom *g, const double Q[3], double P[3], double theta1[3], d
             return 0;
         W = sqrt(W2);
         P[i] = g->b + W + g->f + u;                                  /* eq 3.34 */
-        theta1[i] = atan2(h, W);                                     /* atan2(h/R, BB) */
-        theta2[i] = atan2(v, AA);                                    /* atan2(v/d, AA/d) */
+        theta1[i] = atan2(h, W) + 0.0;                               /* atan2(h/R, BB) */
+        theta2[i] = atan2(v, AA) + 0.0;                              /* atan2(v/d, AA/d) */
     }
     return 1;
 }
