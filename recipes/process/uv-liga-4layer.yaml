@@ -38,6 +38,7 @@ layers:
     cmp: {overplate: 1 um}
     hard_bake: {temperature: 60 degC, time: 8 h}
     rules: {min_width: 10 um, min_space: 10 um}
+    mask_tone: digitized data clear   # positive resist: drawn nickel is clear on the mask
   - name: L2
     purpose: V-beam actuators, slider, prismatic joints, circuits, bond pads, cap anchors, in-plane joints
     gds: {layer: 2, datatype: 0}
@@ -54,6 +55,7 @@ layers:
     cmp: {overplate: 2 um}
     hard_bake: {temperature: 60 degC, time: 8 h}
     rules: {min_width: 10 um, min_space: 10 um}
+    mask_tone: digitized data clear   # positive resist: drawn nickel is clear on the mask
   - name: L3
     purpose: out-of-plane compliant joints, cap anchors
     gds: {layer: 3, datatype: 0}
@@ -70,6 +72,7 @@ layers:
     cmp: {overplate: 1 um}
     hard_bake: {temperature: 60 degC, time: 8 h}
     rules: {min_width: 10 um, min_space: 10 um}
+    mask_tone: digitized data clear   # positive resist: drawn nickel is clear on the mask
   - name: L4
     purpose: slider caps, prismatic joint caps, platform
     gds: {layer: 4, datatype: 0}
@@ -85,6 +88,7 @@ layers:
       develop: {developer: AZ 400K 1:4, time: 8 min}
     cmp: {overplate: 2 um}
     rules: {min_width: 10 um, min_space: 10 um}
+    mask_tone: digitized data clear   # positive resist: drawn nickel is clear on the mask
 
 bath:
   chemistry: nickel sulfamate
@@ -118,3 +122,4 @@ release:
   - {step: titanium etch, chemical: Transene TFT, temperature: 23 degC, time: 1 min}
   - {step: dry, method: supercritical CO2}
 removes_oxide: false
+releases_structures: true   # the L1-L3 AZ molds are the sacrificial layers under L2-L4
