@@ -1,0 +1,405 @@
+"""Study documents: which design, which quantities vary and how, how many samples, which seed.
+
+    kind: study
+    name: process-variation
+    design: micromanipulator          # a shipped design name, or a path relative to this file
+    evaluator: verify                 # verify (default) | cheap | package.module:function
+    samples: 200                      # Monte Carlo samples per grid point
+    seed: 20261213
+    vary:                             # Monte Carlo distributions over design paths
+      actuator.beam_width: {distribution: normal, std: 0.3 um}           # mean = design value
+      motor.friction: {distribution: uniform, low: 0.40, high: 0.70}
+      actuator.beam_length: {distribution: truncated_normal, std: 10 um, low: 2980 um, high: 3020 um}
+      motor.tooth_angle: {distribution: lognormal, median: 30 deg, sigma: 0.02}
+      some.thickness: {distribution: normal, relative: true, mean: 1, std: 3 %}   # factor on the design value
+    grid:                             # design sweep: the Cartesian product of the axes
+      actuator.n_pairs: [1, 2, 3]
+      actuator.beam_length: {start: 2800 um, stop: 3400 um, step: 100 um}
+
+Every quantity is parsed with pint into SI base units (the units contract of the design loader)
+and must have the same kind of unit as the design field it varies. Sample i is grid point
+i // samples with Monte Carlo replicate r = i % samples; replicate r's draw of quantity q comes from
+numpy's PCG64 seeded with SeedSequence(seed, spawn_key=(r, q)), so a sample's inputs depend only
+on (seed, i): never on the executor, the worker or the order samples run in, and every grid point
+sees the same Monte Carlo realisations (common random numbers: yield differences between grid
+points are not drowned in sampling noise).
+"""
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ligafab.errors import InputError
+
+from . import paths as design_paths
+
+DISTRIBUTIONS = {
+    "normal": ("mean", "std"),
+    "uniform": ("low", "high"),
+    "lognormal": ("median", "sigma"),
+    "truncated_normal": ("mean", "std", "low", "high"),
+}
+# Parameters that default to the design's nominal value when omitted.
+NOMINAL_DEFAULTS = {"normal": "mean", "lognormal": "median", "truncated_normal": "mean"}
+LOCATION_PARAMS = {"mean", "median", "low", "high"}   # checked against the field's range
+SPREAD_PARAMS = {"std"}                                # same unit as the field, > 0
+TOP_KEYS = ("kind", "name", "title", "source", "description", "design", "evaluator", "samples",
+            "seed", "vary", "grid")
+
+
+@dataclasses.dataclass(frozen=True)
+class Varied:
+    """One Monte Carlo quantity: SI parameters, applied absolutely or as a factor on the nominal."""
+    path: str
+    distribution: str
+    params: tuple  # ((name, SI float), ...) in DISTRIBUTIONS order
+    relative: bool
+    nominal: float
+    integer: bool
+    line: int
+
+    def draw(self, rng: np.random.Generator) -> float:
+        p = dict(self.params)
+        if self.distribution == "normal":
+            x = rng.normal(p["mean"], p["std"])
+        elif self.distribution == "uniform":
+            x = rng.uniform(p["low"], p["high"])
+        elif self.distribution == "lognormal":
+            x = p["median"] * math.exp(p["sigma"] * rng.standard_normal())
+        else:  # truncated normal by inversion: one uniform per draw, exact and order-free
+            from scipy.special import ndtr, ndtri
+            a = (p["low"] - p["mean"]) / p["std"]
+            b = (p["high"] - p["mean"]) / p["std"]
+            x = p["mean"] + p["std"] * float(ndtri(rng.uniform(ndtr(a), ndtr(b))))
+            x = min(max(x, p["low"]), p["high"])
+        x = float(x) * self.nominal if self.relative else float(x)
+        return float(round(x)) if self.integer else x
+
+
+@dataclasses.dataclass(frozen=True)
+class GridAxis:
+    path: str
+    values: tuple
+    integer: bool
+    line: int
+
+
+@dataclasses.dataclass(frozen=True)
+class Study:
+    file: str
+    name: str
+    title: str
+    design_file: str
+    evaluator: str
+    samples: int          # Monte Carlo replicates per grid point
+    seed: int
+    varied: tuple         # of Varied
+    grid: tuple           # of GridAxis
+    digest: str           # SHA-256 over study text, design text, evaluator: results belong to one study
+
+    @property
+    def grid_points(self) -> int:
+        return math.prod(len(a.values) for a in self.grid) if self.grid else 1
+
+    @property
+    def size(self) -> int:
+        return self.grid_points * self.samples
+
+    @property
+    def quantity_paths(self) -> list[str]:
+        return [a.path for a in self.grid] + [v.path for v in self.varied]
+
+    def inputs(self, index: int) -> dict:
+        """The design overrides of sample `index` (path -> SI value); depends only on (seed, index)."""
+        if not 0 <= index < self.size:
+            raise InputError(f"sample {index} does not exist", file=self.file, field="--only",
+                             allowed=f"0..{self.size - 1}")
+        point, replicate = divmod(index, self.samples)
+        out = {}
+        if self.grid:
+            shape = [len(a.values) for a in self.grid]
+            for axis, k in zip(self.grid, np.unravel_index(point, shape)):
+                out[axis.path] = axis.values[int(k)]
+        from ligafab.process.units import tidy
+        for q, v in enumerate(self.varied):
+            rng = np.random.Generator(np.random.PCG64(
+                np.random.SeedSequence(self.seed, spawn_key=(replicate, q))))
+            # 12 significant digits, as the design loader keeps: a design file written for this
+            # sample (worst/sample_<i>.yaml) loads back to the same values.
+            out[v.path] = v.draw(rng) if v.integer else tidy(v.draw(rng))
+        return out
+
+    def rng_key(self, index: int) -> int:
+        return index % self.samples
+
+
+class _Doc:
+    """Located access to the study document (ligafab.process.yamlsrc nodes) for messages."""
+
+    def __init__(self, file):
+        self.file = file
+
+    def error(self, node_or_line, field, message, allowed=None):
+        line = node_or_line if isinstance(node_or_line, int) or node_or_line is None else node_or_line.line
+        return InputError(message, file=self.file, line=line, field=field, allowed=allowed)
+
+
+def _plain(node):
+    from ligafab.process.yamlsrc import Map, Seq
+    if isinstance(node, Map):
+        return {k: _plain(v) for k, (_, v) in node.items.items()}
+    if isinstance(node, Seq):
+        return [_plain(v) for v in node.items]
+    return node.value
+
+
+def resolve_design_file(ref, study_file: Path) -> Path:
+    candidate = Path(str(ref))
+    if not candidate.is_absolute():
+        candidate = study_file.parent / candidate
+    if candidate.is_file():
+        return candidate.resolve()
+    from ligafab.recipes import recipes_root
+    shipped = Path(str(recipes_root())) / "designs" / f"{ref}.yaml"
+    return shipped if shipped.is_file() else candidate
+
+
+def load_study(path, *, evaluator: str | None = None) -> Study:
+    """Read and check a study document against its design, before any sample runs."""
+    from ligafab.process.recipes import _read_text
+    from ligafab.process.yamlsrc import Map, Scalar, parse_document
+
+    path = Path(path)
+    if not path.is_file() and not path.suffix:
+        from ligafab.recipes import recipes_root
+        shipped = Path(str(recipes_root())) / "studies" / f"{path.name}.yaml"
+        if shipped.is_file():
+            path = shipped
+    file = str(path)
+    text = _read_text(path)  # InputError naming the file when missing or unreadable
+    root = parse_document(text, file)
+    doc = _Doc(file)
+    items = root.items
+
+    def scalar(key, default=None):
+        if key not in items:
+            return default, root.line
+        line, node = items[key]
+        if not isinstance(node, Scalar):
+            raise doc.error(line, key, "expected a single value")
+        return node.value, line
+
+    for key, (line, _) in items.items():
+        if key not in TOP_KEYS:
+            raise doc.error(line, key, f"unknown key {key!r}", "keys " + ", ".join(TOP_KEYS))
+    kind, line = scalar("kind")
+    if kind != "study":
+        raise doc.error(line, "kind", f"kind is {kind!r}", "'study'")
+    for key in ("name", "design"):
+        value, line = scalar(key)
+        if not isinstance(value, str) or not value.strip():
+            raise doc.error(line, key, "missing or empty", "a non-empty text")
+    name, _ = scalar("name")
+    samples, line = scalar("samples", 1)
+    if isinstance(samples, bool) or not isinstance(samples, int) or not 1 <= samples <= 10_000_000:
+        raise doc.error(line, "samples", f"{samples!r} is not a sample count",
+                        "a whole number from 1 to 10000000 (Monte Carlo samples per grid point)")
+    seed, line = scalar("seed")
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise doc.error(line, "seed", f"{seed!r} is not a seed",
+                        "a whole number >= 0 (required, so results can be reproduced)")
+    ev_value, ev_line = scalar("evaluator", "verify")
+    evaluator = evaluator or ev_value
+    from .evaluators import check_evaluator_name
+    problem = check_evaluator_name(str(evaluator))
+    if problem:
+        raise doc.error(ev_line, "evaluator", problem, "verify, cheap or package.module:function")
+
+    design_ref, design_line = scalar("design")
+    design_file = resolve_design_file(design_ref, path)
+    if not design_file.is_file():
+        raise doc.error(design_line, "design", f"design {design_ref!r} not found",
+                        "a shipped design name or a design file path relative to the study")
+    design = design_paths.load_design_file(design_file)
+
+    sections = {}
+    for key in ("vary", "grid"):
+        if key in items:
+            line, node = items[key]
+            if not isinstance(node, Map):
+                raise doc.error(line, key, "expected a mapping of design path to "
+                                + ("distribution" if key == "vary" else "values"))
+            sections[key] = node.items
+        else:
+            sections[key] = {}
+    if not sections["vary"] and not sections["grid"]:
+        raise doc.error(root.line, "vary", "the study varies nothing",
+                        "at least one design path under vary or grid")
+    both = sorted(set(sections["vary"]) & set(sections["grid"]))
+    if both:
+        raise doc.error(sections["grid"][both[0]][0], f"grid.{both[0]}",
+                        "varied both on a grid and by a distribution")
+    axes = tuple(_grid_axis(doc, p, line, node, design) for p, (line, node) in sections["grid"].items())
+    varied = tuple(_varied(doc, p, line, node, design) for p, (line, node) in sections["vary"].items())
+    title, _ = scalar("title", name)
+    study = Study(file=file, name=name, title=str(title), design_file=str(design_file),
+                  evaluator=str(evaluator), samples=samples, seed=seed, varied=varied, grid=axes,
+                  digest="")
+    # Every override must apply to the design before any sample runs.
+    design_paths.apply_overrides(design, study.inputs(0))
+    h = hashlib.sha256()
+    for part in (text, design_file.read_text(encoding="utf-8"), str(evaluator)):
+        h.update(part.encode())
+        h.update(b"\0")
+    return dataclasses.replace(study, digest=h.hexdigest())
+
+
+def _target(doc, section, path, line, design):
+    """(declared Kind, nominal SI value, integer?) of the design quantity at `path`."""
+    from ligafab.process import fields
+    where = f"{section}.{path}"
+    allowed = ", ".join(design_paths.numeric_paths(design)) + ", ..."
+    if path.split(".")[0] == "process":
+        raise doc.error(line, where, "a study varies the design, not its process recipe: vary the "
+                        "as-fabricated thickness instead", "metrology.thickness.<layer>")
+    try:
+        kind = design_paths.field_kind(path)
+        nominal = design_paths.nominal(design, path)
+    except KeyError as exc:
+        raise doc.error(line, where, f"the design has no quantity {path!r}: {exc.args[0]}", allowed) from None
+    if not isinstance(kind, (fields.Quantity, fields.Integer)) or isinstance(nominal, bool) \
+            or not isinstance(nominal, (int, float)):
+        raise doc.error(line, where, f"{path!r} is not a number in the design ({nominal!r})", allowed)
+    return kind, float(nominal), isinstance(kind, fields.Integer)
+
+
+def _value(doc, kind, node, field, *, dimensionless=False, check_range=True):
+    """A study value read with the units (and range) of the design field it varies."""
+    from ligafab.process import fields
+    from ligafab.process.yamlsrc import Scalar
+    if not isinstance(node, Scalar):
+        raise doc.error(node, field, "expected a single value", kind.allowed())
+    if dimensionless:
+        kind = fields.Quantity("dimensionless")
+    elif isinstance(kind, fields.Integer):
+        number = node.value
+        if isinstance(number, bool) or not isinstance(number, (int, float)) or not math.isfinite(number):
+            raise doc.error(node, field, f"expected a number, got {number!r}", kind.allowed())
+        if check_range and ((kind.minimum is not None and number < kind.minimum)
+                            or (kind.maximum is not None and number > kind.maximum)):
+            raise doc.error(node, field, f"{number} is out of range", kind.allowed())
+        return float(number)
+    from ligafab.process.fields import Context
+    if check_range:
+        return kind.parse(node, Context(doc.file), field)
+    unbounded = fields.Quantity(kind.dimension)
+    return unbounded.parse(node, Context(doc.file), field)
+
+
+def _varied(doc, path, line, node, design) -> Varied:
+    from ligafab.process.yamlsrc import Map
+    kind, nominal, integer = _target(doc, "vary", path, line, design)
+    where = f"vary.{path}"
+    shapes = "{distribution: " + " | ".join(DISTRIBUTIONS) + ", parameters...}"
+    if not isinstance(node, Map) or "distribution" not in node.items:
+        raise doc.error(line, where, "needs a distribution", shapes)
+    spec = node.items
+    dist = _plain(spec["distribution"][1])
+    if dist not in DISTRIBUTIONS:
+        raise doc.error(spec["distribution"][0], where + ".distribution",
+                        f"unknown distribution {dist!r}", ", ".join(DISTRIBUTIONS))
+    relative = _plain(spec["relative"][1]) if "relative" in spec else False
+    if not isinstance(relative, bool):
+        raise doc.error(spec["relative"][0], where + ".relative", f"{relative!r}", "true or false")
+    names = DISTRIBUTIONS[dist]
+    for key, (kline, _) in spec.items():
+        if key not in (*names, "distribution", "relative"):
+            raise doc.error(kline, f"{where}.{key}", f"not a parameter of {dist}",
+                            ", ".join(names) + ", relative")
+    p = {}
+    for pname in names:
+        if pname not in spec:
+            if NOMINAL_DEFAULTS.get(dist) == pname:
+                p[pname] = 1.0 if relative else nominal
+                continue
+            raise doc.error(line, where, f"{dist} needs {pname!r}", ", ".join(names))
+        pline, pnode = spec[pname]
+        dimless = relative or pname == "sigma"
+        p[pname] = _value(doc, kind, pnode, f"{where}.{pname}", dimensionless=dimless,
+                          check_range=pname in LOCATION_PARAMS and not relative)
+
+    def bad(pname, message, allowed):
+        at = spec[pname][0] if pname in spec else line
+        return doc.error(at, f"{where}.{pname}", message, allowed)
+
+    if dist in ("normal", "truncated_normal") and not p["std"] > 0:
+        raise bad("std", f"std must be > 0 (got {p['std']:g} SI)", "std > 0")
+    if dist == "uniform" and not p["low"] < p["high"]:
+        raise bad("high", "high must exceed low", "low < high")
+    if dist == "lognormal":
+        if not p["median"] > 0:
+            raise bad("median", "median must be > 0", "median > 0")
+        if not p["sigma"] > 0:
+            raise bad("sigma", f"sigma must be > 0 (got {p['sigma']:g})", "sigma > 0 (std of the log)")
+    if dist == "truncated_normal":
+        if not p["low"] < p["high"]:
+            raise bad("high", "high must exceed low", "low < high")
+        from scipy.special import ndtr
+        mass = ndtr((p["high"] - p["mean"]) / p["std"]) - ndtr((p["low"] - p["mean"]) / p["std"])
+        if not mass > 1e-9:
+            raise bad("low", f"[low, high] holds no probability of the normal (mass {mass:.3g})",
+                      "an interval within a few std of the mean")
+    return Varied(path=path, distribution=dist, params=tuple((n, p[n]) for n in names),
+                  relative=relative, nominal=nominal, integer=integer, line=line)
+
+
+def _grid_axis(doc, path, line, node, design) -> GridAxis:
+    from ligafab.process.yamlsrc import Map, Seq
+    kind, _nominal, integer = _target(doc, "grid", path, line, design)
+    where = f"grid.{path}"
+    allowed = "a list of values, or {start, stop, step} / {start, stop, num}"
+    if isinstance(node, Seq):
+        if not node.items:
+            raise doc.error(line, where, "empty grid", allowed)
+        values = [_value(doc, kind, item, f"{where}[{k}]") for k, item in enumerate(node.items)]
+    elif isinstance(node, Map):
+        spec = node.items
+        if set(spec) - {"start", "stop", "step", "num"} or "start" not in spec or "stop" not in spec \
+                or ("step" in spec) == ("num" in spec):
+            raise doc.error(line, where, "a range needs start, stop and one of step or num", allowed)
+        start = _value(doc, kind, spec["start"][1], f"{where}.start")
+        stop = _value(doc, kind, spec["stop"][1], f"{where}.stop")
+        if "num" in spec:
+            num = _plain(spec["num"][1])
+            if isinstance(num, bool) or not isinstance(num, int) or not 1 <= num <= 100000:
+                raise doc.error(spec["num"][0], f"{where}.num", f"{num!r}", "a whole number 1..100000")
+            values = [float(v) for v in np.linspace(start, stop, num)] if num > 1 else [start]
+        else:
+            step = _value(doc, kind, spec["step"][1], f"{where}.step", check_range=False)
+            if not step > 0 or stop < start:
+                raise doc.error(spec["step"][0], f"{where}.step", "needs step > 0 and stop >= start", allowed)
+            count = int(math.floor((stop - start) / step + 1e-9)) + 1
+            if count > 100000:
+                raise doc.error(line, where, f"{count} grid values", "at most 100000")
+            values = [start + k * step for k in range(count)]
+    else:
+        raise doc.error(line, where, "expected a list or a range", allowed)
+    if integer:
+        for v in values:
+            if abs(v - round(v)) > 1e-9:
+                raise doc.error(line, where, f"{path} is a whole number in the design, not {v!r}",
+                                "whole numbers")
+        values = [int(round(v)) for v in values]
+    else:
+        from ligafab.process.units import tidy
+        values = [tidy(float(v)) for v in values]
+    if len(set(values)) != len(values):
+        raise doc.error(line, where, "repeated grid values", "distinct values")
+    return GridAxis(path=path, values=tuple(values), integer=integer, line=line)
+
+
+__all__ = ["Study", "Varied", "GridAxis", "load_study", "DISTRIBUTIONS"]

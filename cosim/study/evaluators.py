@@ -1,0 +1,87 @@
+"""Sample evaluators: `evaluate(design) -> {"verdict": "pass"|"fail", "margins": {target: margin}}`.
+
+A margin is >= 0 when its target is met (the verification report's convention). Names a study
+document or `--evaluator` may give:
+
+  verify                   the full verification co-simulation (`ligafab verify`), the default
+  cheap                    the closed-form check on the C models' Python APIs (fast; tests, benches)
+  package.module:function  any importable function with the same signature
+
+Evaluators are resolved by name inside each worker, so only the name travels with a task.
+"""
+from __future__ import annotations
+
+import importlib
+import re
+from functools import lru_cache
+
+from ligafab.errors import LigafabError
+
+_DOTTED = re.compile(r"^[A-Za-z_][\w.]*:[A-Za-z_]\w*$")
+BUILTIN = {
+    "verify": "ligafab.cosim.study.evaluators:verify_evaluator",
+    "cheap": "ligafab.cosim.study.cheap:cheap_evaluator",
+}
+
+
+def check_evaluator_name(name: str) -> str | None:
+    """None if `name` resolves to a callable here; otherwise why not (checked before any sample)."""
+    if name not in BUILTIN and not _DOTTED.match(name):
+        return f"{name!r} is not an evaluator name"
+    try:
+        fn = resolve_evaluator(name)
+    except LigafabError as exc:
+        return str(exc)
+    if name == "verify":
+        try:
+            _verification_function()
+        except LigafabError as exc:
+            return str(exc)
+    return None if callable(fn) else f"{name!r} is not callable"
+
+
+@lru_cache(maxsize=32)
+def resolve_evaluator(name: str):
+    spec = BUILTIN.get(name, name)
+    module_name, _, attr = spec.partition(":")
+    try:
+        module = importlib.import_module(module_name)
+    except ImportError as exc:
+        raise LigafabError(f"evaluator {name!r}: cannot import {module_name} ({exc})") from None
+    fn = getattr(module, attr, None)
+    if fn is None:
+        raise LigafabError(f"evaluator {name!r}: {module_name} has no {attr}")
+    return fn
+
+
+def margins_from_report(report: dict) -> dict:
+    """{verdict, margins} from a verification report (targets: name, required, achieved, margin, pass)."""
+    verdict = report.get("verdict")
+    margins = {}
+    for t in report.get("targets", []):
+        m = t.get("margin")
+        margins[str(t["name"])] = None if m is None else float(m)
+    return {"verdict": verdict, "margins": margins}
+
+
+@lru_cache(maxsize=1)
+def _verification_function():
+    """The verification run's entry point: ligafab.cosim.verify.verify(design) -> report dict."""
+    try:
+        module = importlib.import_module("ligafab.cosim.verify")
+    except ModuleNotFoundError as exc:
+        if exc.name and exc.name.startswith("ligafab.cosim.verify"):
+            raise LigafabError("the verification run (ligafab.cosim.verify) is not available in this "
+                               "installation; use `evaluator: cheap`") from None
+        raise
+    for attr in ("verify_design", "verify"):
+        fn = getattr(module, attr, None)
+        if callable(fn):
+            return fn
+    raise LigafabError("ligafab.cosim.verify has no verify(design) function")
+
+
+def verify_evaluator(design) -> dict:
+    """The full verification co-simulation of one design, reduced to verdict and margins."""
+    report = _verification_function()(design)
+    return margins_from_report(report)

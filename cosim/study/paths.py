@@ -1,0 +1,234 @@
+"""Dotted design paths: the declared field behind a path, its nominal value, and overrides.
+
+A path is YAML keys joined by dots, with [k] for a list element and a layer name for an element
+of the process's layer list: `actuator.beam_length`, `motor.friction`, `mechanism.phi[0]`,
+`metrology.thickness.L2`, `metrology.width_bias`, `process.layers.L1.nickel_thickness`.
+The field declarations of the design loader (ligafab.process.recipes: DESIGN, PROCESS) give each
+path's dimension and range, so a study parameter is read with the same units and bounds as the
+design field it varies. The loaded design is a tree of frozen dataclasses; an override rebuilds
+the records on the path with dataclasses.replace (creating an absent optional section such as
+`metrology`) and shares everything else.
+
+As-fabricated quantities (issue 4): `metrology.thickness.<layer>` overrides the planned nickel
+thickness of a layer (nominal: the recipe's nickel_thickness); the gap under the V-beams is the
+thickness of the sacrificial layers below them, so it varies with `metrology.thickness.L1` in
+the four-layer stack; `metrology.width_bias` is measured minus drawn line width, all layers
+(nominal 0).
+"""
+from __future__ import annotations
+
+import dataclasses
+import functools
+import re
+from collections.abc import Mapping
+
+_TOKEN = re.compile(r"([^.\[\]]+)|\[(\d+)\]")
+
+
+def split(path: str) -> list:
+    parts, pos = [], 0
+    for m in _TOKEN.finditer(path):
+        gap = path[pos:m.start()]
+        if gap not in ("", ".") or (gap == "" and pos and m.group(1) is not None):
+            raise KeyError(f"malformed path {path!r}")
+        parts.append(m.group(1) if m.group(1) is not None else int(m.group(2)))
+        pos = m.end()
+    if pos != len(path) or not parts:
+        raise KeyError(f"malformed path {path!r}")
+    return parts
+
+
+# -- declarations --------------------------------------------------------------------------------
+def field_kind(path: str):
+    """The ligafab.process.fields Kind declared for `path` (KeyError naming what is allowed)."""
+    from ligafab.process import fields, recipes
+    kind = recipes.DESIGN
+    for k, key in enumerate(split(path)):
+        if isinstance(kind, fields.Section):
+            if k == 0 and key == "process":
+                kind = recipes.PROCESS
+                continue
+            if not isinstance(key, str) or key not in kind.by_name:
+                raise KeyError(f"{kind.name} has no field {key!r} (fields: {', '.join(kind.by_name)})")
+            kind = kind.by_name[key].kind
+        elif isinstance(kind, (fields.ListOf, fields.Vector)):
+            kind = kind.item  # an index, or a layer name in the process's layer list
+        elif isinstance(kind, fields.MapOf):
+            kind = kind.item
+        else:
+            raise KeyError(f"{'.'.join(map(str, split(path)[:k]))} is a value, not a section")
+    return kind
+
+
+# -- reading ---------------------------------------------------------------------------------------
+def _child(node, key):
+    if node is None:
+        raise KeyError("absent")
+    if isinstance(key, int):
+        if isinstance(node, (list, tuple)) and 0 <= key < len(node):
+            return node[key]
+        raise KeyError(f"no element [{key}]")
+    if dataclasses.is_dataclass(node) and not isinstance(node, type):
+        if key in {f.name for f in dataclasses.fields(node)}:
+            return getattr(node, key)
+        raise KeyError(f"{type(node).__name__} has no field {key!r}")
+    if isinstance(node, Mapping):
+        if key in node:
+            return node[key]
+        raise KeyError(f"no key {key!r}")
+    if isinstance(node, (list, tuple)):  # a list of named records: the process layers
+        for item in node:
+            if getattr(item, "name", None) == key:
+                return item
+        names = [getattr(i, "name", None) for i in node]
+        raise KeyError(f"no element named {key!r} (names: {', '.join(map(str, names))})")
+    raise KeyError(f"{key!r} below a value")
+
+
+def get(design, path: str):
+    node = design
+    for key in split(path):
+        node = _child(node, key)
+    return node
+
+
+def _layer_names(design):
+    return [layer.name for layer in getattr(design.process, "layers", ())]
+
+
+def nominal(design, path: str):
+    """The design's value at `path`; for an absent metrology entry, what the plan would give."""
+    field_kind(path)  # the path must be declared
+    parts = split(path)
+    try:
+        value = get(design, path)
+    except KeyError:
+        value = None
+    if value is None and parts == ["metrology", "width_bias"]:
+        return 0.0
+    if value is None and len(parts) == 3 and parts[:2] == ["metrology", "thickness"]:
+        layer = parts[2]
+        if layer not in _layer_names(design):
+            raise KeyError(f"no layer {layer!r} in process {design.process.name} "
+                           f"(layers: {', '.join(_layer_names(design))})")
+        return get(design, f"process.layers.{layer}.nickel_thickness")
+    if value is None:
+        raise KeyError(f"the design does not state {path!r}")
+    return value
+
+
+# -- overriding ------------------------------------------------------------------------------------
+def _empty(kind):
+    from ligafab.process import fields
+    if isinstance(kind, fields.Section):
+        return kind.cls()
+    if isinstance(kind, fields.MapOf):
+        return {}
+    raise KeyError("cannot create this value")
+
+
+def _replace(node, parts, value, kinds):
+    if not parts:
+        return value
+    key, rest = parts[0], parts[1:]
+    try:
+        child = _child(node, key)
+    except KeyError:
+        if isinstance(node, Mapping) or node is None:
+            child = None
+        else:
+            raise
+    if child is None and rest:
+        child = _empty(kinds[0])
+    new = _replace(child, rest, value, kinds[1:])
+    if isinstance(node, (list, tuple)):
+        index = key if isinstance(key, int) else next(i for i, it in enumerate(node) if it is child)
+        items = list(node)
+        items[index] = new
+        return tuple(items) if isinstance(node, tuple) else items
+    if dataclasses.is_dataclass(node):
+        return dataclasses.replace(node, **{key: new})
+    out = dict(node or {})
+    out[key] = new
+    return out
+
+
+def _kinds_along(path):
+    parts = split(path)
+    return [field_kind(_join(parts[:k + 1])) for k in range(len(parts))]
+
+
+def _join(parts):
+    text = ""
+    for p in parts:
+        text += f"[{p}]" if isinstance(p, int) else (f".{p}" if text else p)
+    return text
+
+
+def apply_overrides(design, overrides: Mapping):
+    """A copy of `design` with each dotted path set to its SI value (integer fields stay ints)."""
+    from ligafab.process import fields
+    for path, value in overrides.items():
+        kinds = _kinds_along(path)
+        if isinstance(kinds[-1], fields.Integer):
+            value = int(round(value))
+        design = _replace(design, split(path), value, kinds)
+    return design
+
+
+def numeric_paths(design, limit: int = 60) -> list[str]:
+    """Design paths to numbers (for 'allowed' in messages), metrology paths per layer included."""
+    out: list[str] = []
+
+    def walk(node, path):
+        if isinstance(node, bool) or len(out) >= limit:
+            return
+        if isinstance(node, (int, float)):
+            out.append(path)
+        elif dataclasses.is_dataclass(node) and not isinstance(node, type):
+            for f in dataclasses.fields(node):
+                if not f.name.startswith("_") and f.name not in ("process", "targets", "supply", "die",
+                                                                  "open_areas", "trajectory"):
+                    walk(getattr(node, f.name), f"{path}.{f.name}" if path else f.name)
+
+    walk(design, "")
+    out += [f"metrology.thickness.{layer}" for layer in _layer_names(design)]
+    out.append("metrology.width_bias")
+    return out
+
+
+def load_design_file(path):
+    """Load a design document with the project's loader (ligafab.process.recipes.load_design)."""
+    from ligafab.process.recipes import load_design
+    return load_design(path)
+
+
+@dataclasses.dataclass(frozen=True)
+class DesignSource:
+    """The texts of a design and its process recipe: what a task carries to a worker.
+
+    Workers parse them (once per process, cached by content) instead of receiving the loaded
+    records, so a remote worker needs neither the files nor picklable record classes.
+    """
+    design_file: str
+    design_text: str
+    process_file: str
+    process_text: str
+
+    @classmethod
+    def of(cls, design_file) -> "DesignSource":
+        from pathlib import Path
+        design = load_design_file(design_file)
+        process_file = str(design.process.source_path)
+        return cls(str(design_file), Path(design_file).read_text(encoding="utf-8"),
+                   process_file, Path(process_file).read_text(encoding="utf-8"))
+
+    def load(self):
+        return _parse_source(self)
+
+
+@functools.lru_cache(maxsize=8)
+def _parse_source(source: DesignSource):
+    from ligafab.process.recipes import parse_design, parse_process
+    process = parse_process(source.process_text, source.process_file)
+    return parse_design(source.design_text, source.design_file, process=process)

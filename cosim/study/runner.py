@@ -1,0 +1,238 @@
+"""`run_study`: evaluate a study's samples, store each as it finishes, and report on the whole.
+
+Output folder:
+  results.sqlite          the results store (ligafab.cosim.study.store), resumable
+  results.csv / .parquet  the same rows, flat (index, seed, verdict, in:<path>, margin:<target>)
+  summary.json / .md      yield with its Wilson interval, margins, sensitivities, worst samples
+  plots/*.png             yield against each varied quantity, margin histograms
+  worst/sample_<i>.yaml   a design document for each of the worst samples: `ligafab verify` it
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+
+from pathlib import Path
+
+import yaml
+
+from ligafab.atomic import write_bytes, write_text
+from ligafab.errors import LigafabError
+
+from . import analysis, paths as design_paths, store as store_mod
+from .document import Study
+from .execution import connect, run_dask, run_local
+
+DB_NAME = "results.sqlite"
+
+
+@dataclasses.dataclass
+class StudyRun:
+    study: Study
+    out: Path
+    stored: int            # samples stored by this run
+    skipped: int           # samples already in the store (resumed)
+    duplicates: int        # results that arrived again for a stored index (re-runs), ignored
+    info: dict
+    summary: dict | None   # None while the study is incomplete (an --only run)
+
+
+def run_study(study: Study, out, *, scheduler: str | None = None, client=None, workers: int | None = None,
+              only: list[int] | None = None, fresh: bool = False, progress: bool = True,
+              chunk: int = 1, window: int | None = None, on_result=None, report: bool = True) -> StudyRun:
+    """Run the samples of `study` not yet in `out`/results.sqlite, then write the results.
+
+    scheduler: a Dask scheduler address (tcp://host:port); client: an existing distributed.Client;
+    neither: a local process pool with `workers` processes (default: one per core).
+    only: run just these sample indices (reproduce a sample). on_result(result, store) is called in
+    the client after each sample is stored (progress hooks, tests).
+    """
+    out = Path(out)
+    design = design_paths.DesignSource.of(study.design_file)
+    store = store_mod.ResultsStore(out / DB_NAME)
+    try:
+        store.bind(study.digest, study.size, fresh=fresh)
+        done = store.done()
+        wanted = list(range(study.size)) if only is None else sorted(set(int(i) for i in only))
+        for i in wanted:
+            if not 0 <= i < study.size:
+                raise LigafabError(f"sample {i} does not exist in study {study.name} (0..{study.size - 1})")
+        todo = [i for i in wanted if i not in done]
+        skipped = len(wanted) - len(todo)
+        own_client = None
+        if scheduler and client is None:
+            client = own_client = connect(scheduler)  # raises at once if unreachable
+        bar = _progress(study, store, len(wanted), skipped, progress)
+        stored = 0
+
+        def store_result(result):
+            nonlocal stored
+            if store.put(result):
+                stored += 1
+                if bar is not None:
+                    total, failing = store.count()
+                    bar.update(1)
+                    bar.set_postfix_str(f"failing {failing}, remaining {study.size - total}", refresh=False)
+                if on_result is not None:
+                    on_result(result, store)
+
+        try:
+            if not todo:
+                info = {"executor": "none (all samples stored)"}
+            elif client is not None:
+                info = run_dask(study, design, todo, store_result, client=client, chunk=chunk, window=window)
+            else:
+                info = run_local(study, design, todo, store_result, workers=workers, chunk=chunk, window=window)
+        finally:
+            if bar is not None:
+                bar.close()
+            if own_client is not None:
+                own_client.close()
+        rows = store.rows()
+        summary = None
+        if report and len(rows) == study.size:
+            summary = write_outputs(study, rows, out)
+        return StudyRun(study, out, stored, skipped, store.duplicates, info, summary)
+    finally:
+        store.close()
+
+
+def _progress(study, store, total, initial, enabled):
+    if not enabled:
+        return None
+    from tqdm import tqdm
+    n, failing = store.count()
+    bar = tqdm(total=total, initial=initial, desc=study.name, unit="sample", dynamic_ncols=True)
+    bar.set_postfix_str(f"failing {failing}, remaining {study.size - n}", refresh=False)
+    return bar
+
+
+def write_outputs(study: Study, rows: list[dict], out: Path) -> dict:
+    summary = analysis.summarize(study, rows)
+    for w in summary["worst"]:
+        name = f"worst/sample_{w['index']}.yaml"
+        write_text(out / name, sample_design_text(study, w["inputs"], w["index"]))
+        w["design_file"] = name
+        w["reproduce"] = [f"ligafab verify {out / name}",
+                          f"ligafab sweep {study.file} --out {out} --only {w['index']}"]
+    summary["plots"] = [f"plots/{p}" for p in analysis.plots(summary, rows, out / "plots")]
+    write_text(out / "results.csv", store_mod.to_csv_text(rows))
+    write_bytes(out / "results.parquet", store_mod.to_parquet_bytes(rows))
+    write_text(out / "summary.json", json.dumps(_jsonable(summary), indent=2, sort_keys=True) + "\n")
+    write_text(out / "summary.md", summary_markdown(summary))
+    return summary
+
+
+def _jsonable(obj):
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    return obj
+
+
+def _raw_set(raw, parts, text):
+    node = raw
+    for k, key in enumerate(parts):
+        last = k == len(parts) - 1
+        if isinstance(node, list):
+            if isinstance(key, int):
+                idx = key
+            else:
+                idx = next(i for i, item in enumerate(node) if isinstance(item, dict) and item.get("name") == key)
+            if last:
+                node[idx] = text
+            node = node[idx]
+        else:
+            if last:
+                node[key] = text
+            else:
+                node = node.setdefault(key, {})
+    return raw
+
+
+def _raw_get(raw, parts):
+    node = raw
+    for key in parts:
+        if isinstance(node, list) and not isinstance(key, int):
+            node = next((i for i in node if isinstance(i, dict) and i.get("name") == key), None)
+        elif isinstance(node, list):
+            node = node[key] if key < len(node) else None
+        elif isinstance(node, dict):
+            node = node.get(key)
+        else:
+            return None
+        if node is None:
+            return None
+    return node
+
+
+def format_like(si_value, template):
+    """An SI value written in the unit its template scalar used ('3000 um' -> '3012.5 um')."""
+    from ligafab.process.units import format_si
+    if isinstance(template, bool):
+        return bool(si_value)
+    if isinstance(template, int):
+        return int(round(si_value))
+    if isinstance(template, float):
+        return float(si_value)
+    unit = str(template).strip().split(None, 1)[1] if " " in str(template).strip() else None
+    if unit is None:
+        return float(si_value)
+    return format_si(si_value, unit, digits=12)
+
+
+def design_text_with(design_file: str, overrides: dict, header: str) -> str:
+    """The design document with each override written in the unit its field already uses."""
+    raw = yaml.safe_load(Path(design_file).read_text(encoding="utf-8"))
+    for path, value in overrides.items():
+        parts = design_paths.split(path)
+        template = _raw_get(raw, parts)
+        if template is None and parts[0] == "metrology":  # metrology quantities are lengths
+            text = f"{value * 1e6:.12g} um"
+        else:
+            text = format_like(value, template)
+        _raw_set(raw, parts, text)
+    body = yaml.safe_dump(raw, sort_keys=False, default_flow_style=None, width=100, allow_unicode=True)
+    return header + body
+
+
+def sample_design_text(study: Study, inputs: dict, index: int) -> str:
+    header = (f"# Sample {index} of study {study.name} (seed {study.seed}), written by ligafab sweep.\n"
+              f"# Base design: {study.design_file}\n"
+              + "".join(f"#   {k} = {v!r} (SI)\n" for k, v in inputs.items()))
+    return design_text_with(study.design_file, inputs, header)
+
+
+def summary_markdown(s: dict) -> str:
+    lo, hi = s["yield_ci95"]
+    lines = [f"# Study {s['study']}: {s['title']}", "",
+             f"- design: `{s['design']}`", f"- evaluator: `{s['evaluator']}`, seed {s['seed']}",
+             f"- samples: {s['samples']} ({s['passed']} pass, {s['samples'] - s['passed']} fail"
+             f" of which {s['errors']} errors)",
+             f"- **yield {s['yield'] * 100:.2f} %**, 95 % interval [{lo * 100:.2f} %, {hi * 100:.2f} %]"
+             f" ({s['yield_ci_method']})", "", "## Margins (>= 0 passes)", "",
+             "| target | min | p05 | median | p95 | max | pass |", "|---|---|---|---|---|---|---|"]
+    for t, m in sorted(s["margins"].items()):
+        if m.get("count"):
+            lines.append(f"| {t} | {m['min']:.4g} | {m['p05']:.4g} | {m['median']:.4g} | {m['p95']:.4g}"
+                         f" | {m['max']:.4g} | {m['pass_fraction'] * 100:.1f} % |")
+    targets = sorted(s["margins"])
+    lines += ["", "## Sensitivities (Spearman rank correlation of input with margin)", "",
+              "| input | " + " | ".join(targets) + " |", "|---|" + "---|" * len(targets)]
+    for p, row in s["sensitivity_spearman"].items():
+        cells = ["" if v is None or not math.isfinite(v) else f"{v:+.3f}" for v in (row[t] for t in targets)]
+        lines.append(f"| {p} | " + " | ".join(cells) + " |")
+    lines += ["", "## Worst samples", "", "| sample | worst margin | target | reproduce |", "|---|---|---|---|"]
+    for w in s["worst"]:
+        wm = "error" if w["worst_margin"] is None else f"{w['worst_margin']:.4g}"
+        lines.append(f"| {w['index']} | {wm} | {w['limiting_target'] or w['error'] or ''} |"
+                     f" `{w['reproduce'][0]}` or `{w['reproduce'][1]}` |")
+    lines += ["", "## Plots", ""] + [f"![{p}]({p})" for p in s.get("plots", [])]
+    return "\n".join(lines) + "\n"
+
+
+
