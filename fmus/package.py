@@ -1,0 +1,180 @@
+"""Package ligafab's C models as FMI 2.0 / 3.0 Co-Simulation FMUs.
+
+An FMU holds modelDescription.xml, sources/ (every C source and generated file the binary is
+built from, and for FMI 3.0 sources/buildDescription.xml; for FMI 2.0 the CoSimulation
+SourceFiles list) and the Linux binary (FMI 2.0: binaries/linux64/<id>.so, FMI 3.0:
+binaries/x86_64-linux/<id>.so) compiled from exactly those sources with the system C compiler
+(-std=c99 -Wall -Wextra -Werror, -fvisibility=hidden: only the fmi2*/fmi3* entry points are
+exported). The zip is deterministic: sorted entries, fixed timestamps and permissions, so the same
+inputs give a byte-identical FMU. Binaries are cached by a digest of the staged sources (the start
+values live in model_vars.c, so they are part of the key), the flags and the compiler.
+
+Layout of sources/ (FMPy compiles with sources/ as the only include directory):
+    lf_model.h lf_log.c ...        fmus/c/include/*.h and fmus/c/common/*
+    lf_vars_table.h lf_instance.*  the version-neutral layer; lf_fmi2.* or lf_fmi3.* the entry points
+    models/<core>/core.c core.h    each core listed in `cores:` (own folder first, with model.c)
+    models/<own>/model_vars.[ch]   generated from variables.yaml with this build's start values
+
+API: build_fmu(model_name, out_path, fmi_version=2, start_values=None) -> Path
+     fmu_bytes(model_name, fmi_version=2, start_values=None) -> bytes
+     model_specs() -> {identifier: ModelSpec}, resolve_model(name) -> ModelSpec
+"""
+from __future__ import annotations
+
+import hashlib
+import io
+import subprocess
+import tempfile
+import zipfile
+from functools import lru_cache
+from pathlib import Path
+from typing import Any, Mapping
+
+from ligafab import __version__
+from ligafab.atomic import write_bytes
+from ligafab.errors import LigafabError
+
+from . import codegen
+from .build import CFLAGS, COMMON, C_ROOT, INCLUDE, MODELS, BuildError, cache_root, compile_shared, compiler
+
+FMI = C_ROOT / "fmi"
+FMI_FLAGS = ["-fvisibility=hidden", "-Wl,-z,defs"]
+PLATFORM = {2: "linux64", 3: "x86_64-linux"}
+LAYER_FILES = {2: ("lf_fmi2.h", "lf_fmi2.c"), 3: ("lf_fmi3.h", "lf_fmi3.c")}
+SHARED_LAYER_FILES = ("lf_vars_table.h", "lf_instance.h", "lf_instance.c")
+ZIP_DATE = (1980, 1, 1, 0, 0, 0)
+
+
+def _check_version(fmi_version: int) -> int:
+    if fmi_version not in (2, 3):
+        raise LigafabError(f"fmi_version must be 2 or 3, not {fmi_version!r}")
+    return fmi_version
+
+
+def model_specs(models_root: Path = MODELS) -> dict[str, codegen.ModelSpec]:
+    """Every model folder with a variables.yaml, by model identifier (sorted)."""
+    specs = [codegen.load_spec(d, models_root) for d in codegen.find_model_dirs(models_root)]
+    return {s.model: s for s in sorted(specs, key=lambda s: s.model)}
+
+
+def resolve_model(name: str | Path, models_root: Path = MODELS) -> codegen.ModelSpec:
+    """A model by identifier (ThermalActuator), folder name (thermal_actuator) or folder path."""
+    path = Path(name)
+    if path.is_dir() and (path / "variables.yaml").is_file():
+        return codegen.load_spec(path, path.resolve().parent)
+    folder = models_root / str(name)
+    if (folder / "variables.yaml").is_file():
+        return codegen.load_spec(folder, models_root)
+    specs = model_specs(models_root)
+    if str(name) in specs:
+        return specs[str(name)]
+    raise LigafabError(f"no model {name!r} (models with a variables.yaml: {', '.join(specs) or 'none'})")
+
+
+def stage_sources(spec: codegen.ModelSpec, fmi_version: int) -> tuple[dict[str, bytes], str]:
+    """The files of sources/ (relative path -> bytes) and the instantiation token."""
+    files: dict[str, bytes] = {}
+    for path in sorted(INCLUDE.glob("*.h")) + sorted(COMMON.glob("*.[ch]")):
+        files[path.name] = path.read_bytes()
+    for name in SHARED_LAYER_FILES + LAYER_FILES[fmi_version]:
+        files[name] = (FMI / name).read_bytes()
+    for i, core in enumerate(spec.cores):
+        folder = spec.models_root / core
+        for path in sorted(folder.glob("*.h")) + [folder / "core.c"] + ([folder / "model.c"] if i == 0 else []):
+            if path.name.startswith("model_vars."):
+                continue
+            files[f"models/{core}/{path.name}"] = path.read_bytes()
+    h = hashlib.sha256()
+    for rel in sorted(files):
+        h.update(rel.encode() + b"\0" + files[rel] + b"\0")
+    token = codegen.instantiation_token(spec, h.hexdigest())
+    own = f"models/{spec.folder}"
+    files[f"{own}/model_vars.h"] = codegen.model_vars_h(spec).encode()
+    files[f"{own}/model_vars.c"] = codegen.model_vars_c(spec, token).encode()
+    return files, token
+
+
+def c_sources(files: Mapping[str, bytes]) -> list[str]:
+    return sorted(rel for rel in files if rel.endswith(".c"))
+
+
+@lru_cache(maxsize=None)
+def compiler_identity() -> str:
+    cc = compiler()
+    try:
+        out = subprocess.run([cc, "--version"], capture_output=True, text=True, check=False).stdout
+    except OSError as exc:
+        raise BuildError(f"cannot run the C compiler {cc}: {exc}") from None
+    return cc + "\n" + (out.splitlines()[0] if out else "")
+
+
+def _build_flags() -> list[str]:
+    return [*CFLAGS, *FMI_FLAGS]
+
+
+def binary(spec: codegen.ModelSpec, fmi_version: int, files: Mapping[str, bytes]) -> tuple[Path, bool]:
+    """The compiled <id>.so for these staged sources (path in the cache, and whether it was built now)."""
+    h = hashlib.sha256()
+    h.update(f"{fmi_version}\0{spec.model}\0{' '.join(_build_flags())}\0{compiler_identity()}\0".encode())
+    for rel in sorted(files):
+        h.update(rel.encode() + b"\0" + files[rel] + b"\0")
+    out = cache_root() / "fmu" / h.hexdigest()[:24] / f"{spec.model}.so"
+    if out.exists():
+        return out, False
+    with tempfile.TemporaryDirectory(prefix="ligafab-fmu-") as tmp:
+        src = Path(tmp) / "sources"
+        for rel, data in files.items():
+            (src / rel).parent.mkdir(parents=True, exist_ok=True)
+            (src / rel).write_bytes(data)
+        compile_shared([src / rel for rel in c_sources(files)], out, [src], FMI_FLAGS)
+    return out, True
+
+
+def _zip(entries: Mapping[str, bytes]) -> bytes:
+    buf = io.BytesIO()
+    with zipfile.ZipFile(buf, "w") as z:
+        for name in sorted(entries):
+            info = zipfile.ZipInfo(name, date_time=ZIP_DATE)
+            info.compress_type = zipfile.ZIP_DEFLATED
+            info.create_system = 3
+            info.external_attr = (0o755 if name.endswith(".so") else 0o644) << 16
+            z.writestr(info, entries[name], compresslevel=9)
+    return buf.getvalue()
+
+
+def fmu_entries(spec: codegen.ModelSpec, fmi_version: int = 2) -> tuple[dict[str, bytes], bool]:
+    """All files of the FMU (zip path -> bytes), and whether the binary was compiled now."""
+    _check_version(fmi_version)
+    files, token = stage_sources(spec, fmi_version)
+    sources = c_sources(files)
+    xml = codegen.model_description(spec, fmi_version, token, sources, generation_tool=f"ligafab {__version__}")
+    so, built = binary(spec, fmi_version, files)
+    entries = {f"sources/{rel}": data for rel, data in files.items()}
+    if fmi_version == 3:
+        entries["sources/buildDescription.xml"] = codegen.build_description(spec, sources).encode()
+    entries["modelDescription.xml"] = xml.encode()
+    entries[f"binaries/{PLATFORM[fmi_version]}/{spec.model}.so"] = so.read_bytes()
+    return entries, built
+
+
+def fmu_bytes(model_name: str | Path | codegen.ModelSpec, fmi_version: int = 2,
+              start_values: Mapping[str, Any] | None = None) -> bytes:
+    """The FMU as bytes (deterministic)."""
+    spec = model_name if isinstance(model_name, codegen.ModelSpec) else resolve_model(model_name)
+    spec = spec.with_start_values(start_values, source=f"start values for {spec.model}")
+    return _zip(fmu_entries(spec, fmi_version)[0])
+
+
+def build_fmu(model_name: str | Path, out_path: str | Path, fmi_version: int = 2,
+              start_values: Mapping[str, Any] | None = None) -> Path:
+    """Write <out_path> (a .fmu file, or a folder that gets <Model>.fmu) and return its path.
+
+    model_name: identifier (ThermalActuator), folder name (thermal_actuator) or model folder path.
+    start_values: {variable: value} overriding variables.yaml start values (parameters, inputs).
+    """
+    spec = resolve_model(model_name) if not isinstance(model_name, codegen.ModelSpec) else model_name
+    out = Path(out_path)
+    if out.suffix.lower() != ".fmu":
+        out = out / f"{spec.model}.fmu"
+    write_bytes(out, fmu_bytes(spec, fmi_version, start_values))
+    return out
