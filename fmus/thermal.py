@@ -108,6 +108,8 @@ class VBeam:
         sink = MessageSink()
         status = _lib().ta_check(ctypes.byref(self._c()), sink.ref)
         sink.raise_or_warn(status, stacklevel=4)
+        # parameter warnings are given once, here; the calls below repeat only new ones
+        object.__setattr__(self, "_param_warnings", tuple(sink.warnings))
 
     def _c(self) -> _Params:
         return _Params(float(self.L), float(self.w), float(self.h), float(self.beta),
@@ -158,6 +160,12 @@ def _check_vbeam(vbeam) -> None:
         raise ValueError(f"vbeam must be a VBeam, got {type(vbeam).__name__}")
 
 
+def _finish(vbeam: VBeam, sink: MessageSink, status: int) -> None:
+    """Raise ValueError on an error status; warn about what the parameters did not already."""
+    sink.warnings = [w for w in sink.warnings if w not in vbeam._param_warnings]
+    sink.raise_or_warn(status, stacklevel=4)
+
+
 def steady(vbeam: VBeam, current, d=0.0) -> Result:
     """Steady state at total current(s) `current` (A); F is the force at yoke displacement `d` (m).
     `current` and `d` broadcast against each other."""
@@ -170,7 +178,7 @@ def steady(vbeam: VBeam, current, d=0.0) -> Result:
     sink = MessageSink()
     status = _lib().ta_steady_batch(ctypes.byref(vbeam._c()), cur.size, _ptr(cur), _ptr(dd),
                                     _ptr(out), sink.ref)
-    sink.raise_or_warn(status)
+    _finish(vbeam, sink, status)
     return _result(out, shape)
 
 
@@ -186,7 +194,7 @@ def profile(vbeam: VBeam, current: float) -> tuple[np.ndarray, np.ndarray]:
     T = np.empty(int(vbeam.n_elements) + 1)
     sink = MessageSink()
     status = _lib().ta_steady_profile(ctypes.byref(vbeam._c()), cur, _ptr(T), sink.ref)
-    sink.raise_or_warn(status)
+    _finish(vbeam, sink, status)
     return vbeam.x, T
 
 
@@ -202,7 +210,7 @@ def evaluate(vbeam: VBeam, T, current: float, d: float = 0.0) -> Result:
     status = _lib().ta_evaluate(ctypes.byref(vbeam._c()), _ptr(T),
                                 float(_as_array("current", current)), float(_as_array("d", d)),
                                 _ptr(out), sink.ref)
-    sink.raise_or_warn(status)
+    _finish(vbeam, sink, status)
     return _result(out, ())
 
 
@@ -216,7 +224,7 @@ def current_for_temperature(vbeam: VBeam, T_max: float = 600.0) -> float:
     sink = MessageSink()
     status = _lib().ta_current_for_temperature(ctypes.byref(vbeam._c()), target,
                                                ctypes.byref(out), sink.ref)
-    sink.raise_or_warn(status)
+    _finish(vbeam, sink, status)
     return out.value
 
 
@@ -247,7 +255,7 @@ def transient(vbeam: VBeam, t, current, d=0.0, T0=None) -> Transient:
     sink = MessageSink()
     status = _lib().ta_simulate(ctypes.byref(vbeam._c()), _ptr(T), t.size, _ptr(t), _ptr(cur),
                                 _ptr(dd), _ptr(out), sink.ref)
-    sink.raise_or_warn(status)
+    _finish(vbeam, sink, status)
     cols = {name: out[:, j] for j, name in enumerate(OUTPUTS)}
     return Transient(**cols, t=t, T_field=T)
 

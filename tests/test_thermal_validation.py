@@ -1,0 +1,134 @@
+"""ThermalActuator Python API: bad input raises ValueError naming the argument, unbacked values warn,
+implicit steps are stable for any size and converge to the steady state."""
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+from ligafab.fmus import thermal as th
+from ligafab.fmus._native import ModelWarning
+
+GOOD = dict(L=3300e-6, w=10e-6, h=40e-6, beta=math.radians(3.0), gap=2e-6)
+
+
+@pytest.mark.parametrize("field, value", [
+    ("L", 0.0), ("L", -1e-3), ("w", 0.0), ("h", -40e-6), ("gap", 0.0), ("beta", 0.0),
+    ("beta", math.pi / 2), ("beta", -0.1), ("beta", 2.0), ("n_pairs", 0), ("n_pairs", -3),
+    ("n_elements", 0), ("n_elements", 7), ("n_elements", 2), ("T_ambient", 0.0), ("E", -1.0),
+    ("L", float("nan")), ("w", float("inf")), ("h", float("nan")), ("gap", -float("inf")),
+    ("beta", float("nan")), ("T_ambient", float("nan")), ("n_pairs", 1.5),
+    ("conservative", 1), ("L", "long"),
+])
+def test_bad_parameters_name_the_field(field, value):
+    with pytest.raises(ValueError, match=rf"^{field}\b"):
+        th.VBeam(**{**GOOD, field: value})
+
+
+@pytest.mark.parametrize("field, value, text", [
+    ("beta", math.radians(2.0), "3 deg"),
+    ("h", 4e-6, "5-60 um"), ("h", 80e-6, "5-60 um"),
+    ("gap", 10e-6, "2-6 um"), ("gap", 1e-6, "2-6 um"),
+])
+def test_unbacked_values_warn_and_run(field, value, text):
+    with pytest.warns(ModelWarning, match=text):
+        vb = th.VBeam(**{**GOOD, field: value})
+    assert float(th.steady(vb, 0.1).d_free) > 0.0
+
+
+def test_backed_values_do_not_warn():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        th.VBeam(**GOOD)
+        th.VBeam(**{**GOOD, "h": 5e-6, "gap": 6e-6})
+        th.VBeam(**{**GOOD, "h": 60e-6, "gap": 2e-6})
+
+
+def test_bad_operating_points():
+    vb = th.VBeam(**GOOD)
+    with pytest.raises(ValueError, match="^current"):
+        th.steady(vb, float("nan"))
+    with pytest.raises(ValueError, match="^current"):
+        th.steady(vb, [0.1, float("inf")])
+    with pytest.raises(ValueError, match="^d"):
+        th.force(vb, 0.4, float("nan"))
+    with pytest.raises(ValueError, match="^d = "):
+        th.force(vb, 0.4, 0.5 * vb.L)  # beyond the PRBM range of eq 3.14
+    with pytest.raises(ValueError, match="^vbeam"):
+        th.steady({"L": 1e-3}, 0.1)
+    with pytest.raises(ValueError, match="^T_max"):
+        th.current_for_temperature(vb, 250.0)
+    with pytest.raises(ValueError, match="^t"):
+        th.transient(vb, [0.0, 1e-3, 1e-3], 0.1)
+
+
+def test_runaway_is_an_error_not_a_crash():
+    # with a 10 um gap the losses fall below the resistance rise at a few amperes: no steady state
+    with pytest.warns(ModelWarning):
+        vb = th.VBeam(**{**GOOD, "gap": 10e-6})
+    with pytest.raises(ValueError, match="no steady state"):
+        th.steady(vb, 3.0)
+    tr_bad = None
+    with pytest.raises(ValueError, match="did not converge"):
+        tr_bad = th.transient(vb, [0.0, 10.0], 3.0)
+    assert tr_bad is None
+
+
+def test_current_sign_and_zero():
+    vb = th.VBeam(**GOOD)
+    r = th.steady(vb, [-0.3, 0.0, 0.3])
+    assert r.d_free[0] == pytest.approx(r.d_free[2], rel=1e-15)
+    assert r.V[0] == pytest.approx(-r.V[2], rel=1e-15)
+    assert r.d_free[1] == 0.0 and r.P[1] == 0.0 and r.T_max[1] == vb.T_ambient
+    # at zero current the V-beam is a spring: F = -(4 E A sin^2(beta)/L) d - F_e(d) (eqs 3.13-3.14)
+    d = 1e-6
+    E, A, I2 = vb.E, vb.w * vb.h, vb.h * vb.w**3 / 12
+    theta = math.asin(2 * d * math.cos(vb.beta) / (0.8517 * vb.L))
+    Fe = 32 * E * I2 * 2.6762 * theta / (vb.L**2 * math.cos(theta + vb.beta))
+    assert float(th.force(vb, 0.0, d)) == pytest.approx(-4 * E * A * math.sin(vb.beta)**2 / vb.L * d - Fe,
+                                                       rel=1e-12)
+    # and the limit is continuous: a tiny current gives the same slope
+    assert float(th.force(vb, 1e-6, d)) == pytest.approx(float(th.force(vb, 0.0, d)), rel=1e-6)
+
+
+def test_broadcasting_and_independent_rows():
+    vb = th.VBeam(**GOOD)
+    I = np.array([[0.1, 0.2, 0.3], [0.485, 0.4, 0.2]])
+    r = th.steady(vb, I, 10e-6)
+    assert r.F.shape == I.shape
+    single = th.steady(vb, 0.2, 10e-6)
+    assert r.F[0, 1] == float(single.F) and r.F[1, 2] == float(single.F)  # byte-identical rows
+
+
+@pytest.mark.parametrize("conservative", [True, False])
+@pytest.mark.parametrize("temperature_dependent", [True, False])
+def test_huge_step_converges_to_the_steady_state(conservative, temperature_dependent):
+    vb = th.VBeam(**GOOD, conservative=conservative, temperature_dependent=temperature_dependent)
+    ss = th.steady(vb, 0.485, 35e-6)
+    tr = th.transient(vb, [0.0, 1e7], 0.485, 35e-6)  # one step of 1e7 s (tau ~ 3 ms)
+    assert tr.T_max[0] == vb.T_ambient and tr.d_free[0] == 0.0
+    for name in ("T_max", "d_free", "F", "P"):
+        assert getattr(tr, name)[-1] == pytest.approx(float(getattr(ss, name)), rel=1e-8), name
+    # a few large steps back to zero current return to ambient
+    tr2 = th.transient(vb, [0.0, 1e4, 2e4], 0.0, T0=tr.T_field)
+    assert tr2.T_max[-1] == pytest.approx(vb.T_ambient, abs=1e-6)
+
+
+def test_transient_heats_monotonically_to_steady():
+    vb = th.VBeam(**GOOD)
+    t = np.linspace(0.0, 0.2, 2001)
+    tr = th.transient(vb, t, 0.485)
+    assert np.all(np.diff(tr.T_max) > -1e-9)
+    assert tr.T_max[-1] == pytest.approx(float(th.steady(vb, 0.485).T_max), rel=1e-6)
+
+
+def test_default_elements_match_variables_yaml():
+    import yaml
+    from ligafab.fmus.build import MODELS
+    doc = yaml.safe_load((MODELS / "thermal_actuator" / "variables.yaml").read_text())
+    starts = {v["name"]: v.get("start") for v in doc["variables"]}
+    assert starts["n_elements"] == th.default_elements()
+    vb = th.VBeam()
+    for name in ("L", "w", "h", "beta", "gap", "n_pairs", "T_ambient", "conservative",
+                 "temperature_dependent", "E"):
+        assert starts[name] == getattr(vb, name), name
