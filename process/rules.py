@@ -337,8 +337,8 @@ def rule_sacrificial_resist(ctx):
             yield Finding("resist.sacrificial_removable", "error",
                           f"the {layer.name} mold ({layer.mold.resist}) is the sacrificial layer "
                           f"under {process.layers[i + 1].name}, but crosslinked "
-                          f"{layer.mold.resist} cannot be removed ({resist.remover} only peels it): "
-                          "the structures above will not release", SRC_SU8, **where)
+                          f"{layer.mold.resist} cannot be removed completely (remover: "
+                          f"{resist.remover}): the structures above will not release", SRC_SU8, **where)
         elif released:
             count += 1
             yield Finding("resist.sacrificial_removable", "warning",

@@ -34,7 +34,7 @@ class Seq:
 @dataclass(frozen=True)
 class Map:
     items: dict  # key -> (key line, node)
-    line: int
+    line: int    # line of the key that holds this mapping (its own first line at the top)
 
 
 Node = Scalar | Seq | Map
@@ -75,7 +75,7 @@ def parse_document(text: str, file: str) -> Map:
     return located
 
 
-def _convert(node, file: str, counter: list, depth: int) -> Node:
+def _convert(node, file: str, counter: list, depth: int, owner_line: int | None = None) -> Node:
     counter[0] += 1
     line = node.start_mark.line + 1
     if counter[0] > MAX_NODES or depth > 60:
@@ -95,8 +95,8 @@ def _convert(node, file: str, counter: list, depth: int) -> Node:
             if key in items:
                 raise InputError(f"key {key!r} appears twice (first on line {items[key][0]})",
                                  file=file, line=key_line, field=key)
-            items[key] = (key_line, _convert(value_node, file, counter, depth + 1))
-        return Map(items, line)
+            items[key] = (key_line, _convert(value_node, file, counter, depth + 1, key_line))
+        return Map(items, owner_line or line)
     if isinstance(node, yaml.SequenceNode):
         if node.tag != _PLAIN + "seq":
             raise _bad_tag(node, file, line)
