@@ -1,0 +1,60 @@
+"""ThermalActuator as an FMI 2.0 / 3.0 Co-Simulation FMU run by FMPy: validates, reaches the steady
+state of the ch. 4.3 example, follows the same transient as the Python API (same C core), and
+refuses non-physical parameters at initialization."""
+import math
+
+import fmpy
+import numpy as np
+import pytest
+from fmpy.validation import validate_fmu
+
+from ligafab.fmus import package
+from ligafab.fmus import thermal as th
+
+
+@pytest.fixture(scope="module", params=[2, 3])
+def fmu(request, tmp_path_factory):
+    path = tmp_path_factory.mktemp(f"fmi{request.param}") / "ThermalActuator.fmu"
+    package.build_fmu("ThermalActuator", path, request.param)
+    return str(path)
+
+
+def run(fmu, stop, step, I, d=0.0, **start):
+    sig = np.array([(0.0, I, d)], dtype=[("time", float), ("I", float), ("d", float)])
+    return fmpy.simulate_fmu(fmu, stop_time=stop, output_interval=step, input=sig,
+                             start_values=start, output=["d_free", "F", "T_max", "P", "V", "R"])
+
+
+def test_validates(fmu):
+    assert validate_fmu(fmu) == []
+    md = fmpy.read_model_description(fmu)
+    token = md.guid
+    assert token and token.strip("{}")
+    names = {v.name for v in md.modelVariables}
+    assert {"L", "w", "h", "beta", "gap", "n_pairs", "n_elements", "T_ambient", "conservative",
+            "temperature_dependent", "I", "d", "d_free", "F_blocked", "F", "T_max", "P", "V"} <= names
+
+
+def test_design_example_in_fmpy(fmu):
+    r = run(fmu, 0.2, 1e-4, 0.485, 35e-6, conservative=False)
+    last = r[-1]
+    assert last["d_free"] == pytest.approx(70e-6, rel=0.01)
+    assert last["F"] == pytest.approx(13.82e-3, rel=0.03)
+    assert last["P"] == pytest.approx(0.25, rel=0.01)
+    assert last["T_max"] <= 600.0
+    assert last["V"] * 0.485 == pytest.approx(last["P"], rel=1e-12)
+
+
+def test_same_transient_as_python(fmu):
+    r = run(fmu, 0.02, 1e-4, 0.3, 10e-6, n_pairs=2, L=2.5e-3)
+    vb = th.VBeam(n_pairs=2, L=2.5e-3)
+    tr = th.transient(vb, r["time"], 0.3, 10e-6)
+    for name in ("d_free", "F", "T_max", "P", "V", "R"):
+        np.testing.assert_allclose(r[name][1:], getattr(tr, name)[1:], rtol=1e-12, err_msg=name)
+
+
+@pytest.mark.parametrize("start", [{"L": -1e-3}, {"beta": 0.0}, {"n_pairs": 0}, {"n_elements": 3},
+                                   {"gap": 0.0}, {"beta": math.pi}])
+def test_bad_parameters_fail_initialization(fmu, start):
+    with pytest.raises(Exception):
+        run(fmu, 1e-3, 1e-4, 0.1, **start)
