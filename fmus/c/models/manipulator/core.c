@@ -19,7 +19,7 @@
 
 #define MP_PI 3.14159265358979323846
 
-static int finite(double x) { return isfinite(x); }
+static int is_fin(double x) { return isfinite(x); }
 
 /* ---------------------------------------------------------------- parameters */
 
@@ -35,14 +35,14 @@ lf_status mp_geometry(const mp_mech *m, mp_geom *g, const lf_logger *log)
     double det;
 
     for (k = 0; k < sizeof pos / sizeof pos[0]; k++) {
-        if (!finite(pos[k].value) || pos[k].value < 0 || (!pos[k].zero_ok && pos[k].value == 0))
+        if (!is_fin(pos[k].value) || pos[k].value < 0 || (!pos[k].zero_ok && pos[k].value == 0))
             return lf_log(log, LF_ERROR, "Manipulator parameter %s = %g must be finite and %s",
                           pos[k].name, pos[k].value, pos[k].zero_ok ? ">= 0" : "> 0");
     }
-    if (!finite(m->gamma) || m->gamma <= 0 || m->gamma > 1)
+    if (!is_fin(m->gamma) || m->gamma <= 0 || m->gamma > 1)
         return lf_log(log, LF_ERROR, "Manipulator parameter gamma = %g must be in (0, 1]", m->gamma);
     for (k = 0; k < 3; k++) {
-        if (!finite(m->phi[k]))
+        if (!is_fin(m->phi[k]))
             return lf_log(log, LF_ERROR, "Manipulator parameter phi%d = %g must be finite",
                           (int)k + 1, m->phi[k]);
         g->cphi[k] = cos(m->phi[k]);
@@ -79,7 +79,7 @@ lf_status mp_check_limits(const mp_geom *g, const mp_limits *l, const lf_logger 
     int k;
 
     for (k = 0; k < 6; k++)
-        if (!finite(v[k]))
+        if (!is_fin(v[k]))
             return lf_log(log, LF_ERROR, "Manipulator limit %s = %g must be finite", names[k], v[k]);
     if (l->s_min > l->s_max)
         return lf_log(log, LF_ERROR, "Manipulator limits s_min = %g m > s_max = %g m", l->s_min,
@@ -135,7 +135,7 @@ lf_status mp_ik(const mp_mech *mech, size_t n, const double *Q, double *P, doubl
         return st;
     for (k = 0; k < n; k++) {
         double p[3], t1[3], t2[3];
-        int good = finite(Q[3 * k]) && finite(Q[3 * k + 1]) && finite(Q[3 * k + 2])
+        int good = is_fin(Q[3 * k]) && is_fin(Q[3 * k + 1]) && is_fin(Q[3 * k + 2])
                    && mp_ik1(&g, Q + 3 * k, p, t1, t2);
         for (j = 0; j < 3; j++) {
             if (P) P[3 * k + j] = good ? p[j] : NAN;
@@ -170,7 +170,7 @@ static int solve3(double A[3][3], double r[3])
         int piv = col;
         for (row = col + 1; row < 3; row++)
             if (fabs(A[row][col]) > fabs(A[piv][col])) piv = row;
-        if (A[piv][col] == 0 || !finite(A[piv][col]))
+        if (A[piv][col] == 0 || !is_fin(A[piv][col]))
             return 0;
         if (piv != col) {
             for (k = 0; k < 3; k++) { double t = A[col][k]; A[col][k] = A[piv][k]; A[piv][k] = t; }
@@ -225,31 +225,15 @@ static double maxabs3(const double r[3])
     return m;
 }
 
-int mp_fk1(const mp_geom *g, const double Pin[3], double Q[3])
+/* Damped Newton on the residual from x (updated in place). Returns 1 when converged. */
+static int fk_newton(const mp_geom *g, double x[3], const double Pin[3])
 {
-    const double W0 = g->c + g->e + g->d;
     const double tol = 1e-13 * g->P0;
-    double x[3], r[3], J[3][3], res;
+    double r[3], J[3][3], res;
     int it, i, converged = 0;
 
-    if (!finite(Pin[0]) || !finite(Pin[1]) || !finite(Pin[2]))
+    if (!fk_residual(g, x, Pin, r, NULL))
         return 0;
-    /* initial guess: the linearisation at the flat pose, P_i = P0 + u_i - sigma / (2 W0) */
-    for (i = 0; i < 3; i++) {
-        J[i][0] = g->cphi[i];
-        J[i][1] = g->sphi[i];
-        J[i][2] = -0.5 / W0;
-        x[i] = Pin[i] - g->P0;
-    }
-    if (!solve3(J, x))
-        return 0;
-    if (x[2] < 0) x[2] = 0;
-    if (x[2] > 0.25 * W0 * W0) x[2] = 0.25 * W0 * W0;
-    if (!fk_residual(g, x, Pin, r, NULL)) {
-        x[0] = x[1] = 0;
-        if (!fk_residual(g, x, Pin, r, NULL))
-            return 0;
-    }
     res = maxabs3(r);
     for (it = 0; it < 60; it++) {
         double dx[3], xn[3], rn[3], lam = 1, resn = 0;
@@ -258,7 +242,7 @@ int mp_fk1(const mp_geom *g, const double Pin[3], double Q[3])
         dx[0] = -r[0]; dx[1] = -r[1]; dx[2] = -r[2];
         if (!solve3(J, dx))
             return 0;
-        for (k = 0; k < 40; k++, lam *= 0.5) {
+        for (k = 0; k < 30; k++, lam *= 0.5) {
             for (i = 0; i < 3; i++) xn[i] = x[i] + lam * dx[i];
             if (fk_residual(g, xn, Pin, rn, NULL)) {
                 resn = maxabs3(rn);
@@ -267,17 +251,61 @@ int mp_fk1(const mp_geom *g, const double Pin[3], double Q[3])
         }
         if (!accepted)
             break;
-        memcpy(x, xn, sizeof x);
+        memcpy(x, xn, 3 * sizeof x[0]);
         if (converged) { res = resn; break; }      /* one polishing step after convergence */
         res = resn;
         if (res <= tol) converged = 1;
     }
-    if (!(res <= tol))
+    return res <= tol;
+}
+
+int mp_fk1_from(const mp_geom *g, const double Pin[3], const double *guess, double Q[3])
+{
+    const double W0 = g->c + g->e + g->d;
+    double x[3], J[3][3];
+    int i, ok = 0;
+
+    if (!is_fin(Pin[0]) || !is_fin(Pin[1]) || !is_fin(Pin[2]))
+        return 0;
+    if (guess && is_fin(guess[0]) && is_fin(guess[1]) && is_fin(guess[2])) {
+        x[0] = guess[0];
+        x[1] = guess[1];
+        x[2] = (guess[2] - g->m.a) * (guess[2] - g->m.a);
+        ok = fk_newton(g, x, Pin);
+    }
+    if (!ok) {
+        /* initial guess: the linearisation at the flat pose, P_i = P0 + u_i - sigma / (2 W0) */
+        for (i = 0; i < 3; i++) {
+            J[i][0] = g->cphi[i];
+            J[i][1] = g->sphi[i];
+            J[i][2] = -0.5 / W0;
+            x[i] = Pin[i] - g->P0;
+        }
+        if (solve3(J, x)) {
+            if (x[2] < 0) x[2] = 0;
+            if (x[2] > 0.25 * W0 * W0) x[2] = 0.25 * W0 * W0;
+            ok = fk_newton(g, x, Pin);
+        }
+    }
+    /* far from the flat pose the linearisation can send Newton to the edge |v| = d of the
+     * domain: continue from the flat pose (0, 0, a) along the straight line in slider space */
+    for (i = 4; !ok && i <= 256; i *= 4) {
+        int k;
+        x[0] = x[1] = x[2] = 0;
+        for (k = 1; k <= i; k++) {
+            double Pk[3];
+            int j;
+            for (j = 0; j < 3; j++) Pk[j] = g->P0 + (Pin[j] - g->P0) * (double)k / (double)i;
+            if (!fk_newton(g, x, Pk)) break;
+        }
+        ok = k > i;
+    }
+    if (!ok)
         return 0;
     /* sigma = (Z - a)^2 slightly negative only by rounding at the flat pose; clearly negative
      * means the sliders stand further out than the limbs reach (unreachable). */
     if (x[2] < 0) {
-        if (x[2] < -1e-16 * (1 + g->P0 * g->P0 * 1e6))
+        if (x[2] < -1e-16)
             return 0;
         x[2] = 0;
     }
@@ -285,6 +313,11 @@ int mp_fk1(const mp_geom *g, const double Pin[3], double Q[3])
     Q[1] = x[1] + 0.0;
     Q[2] = g->m.a + sqrt(x[2]);
     return 1;
+}
+
+int mp_fk1(const mp_geom *g, const double Pin[3], double Q[3])
+{
+    return mp_fk1_from(g, Pin, NULL, Q);
 }
 
 lf_status mp_fk(const mp_mech *mech, size_t n, const double *P, double *Q, int *ok,
@@ -481,7 +514,7 @@ static int solve_n(int n, double *A, double *r, double rtol)
     double amax = 0;
     int col, row, k;
     for (k = 0; k < n * n; k++) if (fabs(A[k]) > amax) amax = fabs(A[k]);
-    if (!(amax > 0) || !finite(amax)) return 0;
+    if (!(amax > 0) || !is_fin(amax)) return 0;
     for (col = 0; col < n; col++) {
         int piv = col;
         for (row = col + 1; row < n; row++)
@@ -674,7 +707,7 @@ lf_status mp_forces(const mp_mech *mech, size_t n, const double *Q, const double
         const double *qd = static_only ? zero : Qd + 3 * k, *qdd = static_only ? zero : Qdd + 3 * k;
         int j, res;
         for (j = 0; j < 3; j++) {
-            if (!finite(Q[3 * k + j]) || !finite(qd[j]) || !finite(qdd[j]))
+            if (!is_fin(Q[3 * k + j]) || !is_fin(qd[j]) || !is_fin(qdd[j]))
                 return lf_log(log, LF_ERROR, "slider forces: row %zu has a non-finite position, "
                               "velocity or acceleration", k);
         }
@@ -701,18 +734,18 @@ lf_status mp_trapezoid_path(size_t n_wp, const double *wp, const double *dur, do
 
     if (n_wp < 1)
         return lf_log(log, LF_ERROR, "trajectory: need at least one waypoint");
-    if (!finite(accel) || accel <= 0)
+    if (!is_fin(accel) || accel <= 0)
         return lf_log(log, LF_ERROR, "trajectory: acceleration = %g m/s^2 must be > 0", accel);
     for (s = 0; s + 1 < n_wp; s++) {
         double len2 = 0;
         int j;
         for (j = 0; j < 3; j++) {
             double dd = wp[3 * (s + 1) + j] - wp[3 * s + j];
-            if (!finite(wp[3 * s + j]) || !finite(wp[3 * (s + 1) + j]))
+            if (!is_fin(wp[3 * s + j]) || !is_fin(wp[3 * (s + 1) + j]))
                 return lf_log(log, LF_ERROR, "trajectory: waypoint %zu is not finite", s);
             len2 += dd * dd;
         }
-        if (!finite(dur[s]) || dur[s] <= 0)
+        if (!is_fin(dur[s]) || dur[s] <= 0)
             return lf_log(log, LF_ERROR, "trajectory: duration %zu = %g s must be > 0", s, dur[s]);
         if (sqrt(len2) > 0.25 * accel * dur[s] * dur[s] * (1 + 1e-12))
             return lf_log(log, LF_ERROR, "trajectory: segment %zu (%g m in %g s) needs more than "
@@ -723,7 +756,7 @@ lf_status mp_trapezoid_path(size_t n_wp, const double *wp, const double *dur, do
         double tk = t[k], t0 = 0, pos = 0, vel = 0, acc = 0, len = 0, dir[3] = {0, 0, 0};
         size_t seg = 0;
         int j;
-        if (!finite(tk))
+        if (!is_fin(tk))
             return lf_log(log, LF_ERROR, "trajectory: time %zu is not finite", k);
         if (n_wp >= 2 && tk > 0) {
             double T, ta, vmax, tau;

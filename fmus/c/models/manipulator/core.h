@@ -96,6 +96,10 @@ lf_status mp_ik(const mp_mech *mech, size_t n, const double *Q, double *P, doubl
  * flat pose; Z = a + sqrt((Z - a)^2) >= a. Returns 1 on success, 0 when P is unreachable. */
 int mp_fk1(const mp_geom *geom, const double P[3], double Q[3]);
 
+/* The same from a starting pose `guess` (X, Y, Z; may be NULL): a continuous branch for a
+ * sequence of inputs. Falls back to the flat-pose guess and to continuation from the flat pose. */
+int mp_fk1_from(const mp_geom *geom, const double P[3], const double *guess, double Q[3]);
+
 /* Batch forward kinematics: P and Q are n x 3; ok may be NULL. Unreachable rows give NaN. */
 lf_status mp_fk(const mp_mech *mech, size_t n, const double *P, double *Q, int *ok,
                 const lf_logger *log);

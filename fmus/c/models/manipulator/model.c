@@ -52,7 +52,9 @@ static lf_status pose_of_inputs(const mp_state *s, const struct lf_vars *v, doub
     if (!isfinite(P[0]) || !isfinite(P[1]) || !isfinite(P[2]))
         return lf_log(log, LF_ERROR, "Manipulator: inputs P1, P2, P3 = %g, %g, %g m must be finite",
                       P[0], P[1], P[2]);
-    if (!mp_fk1(&s->g, P, Q))
+    /* Newton starts from the newest committed pose (not from the last get), so the result
+     * depends on the committed inputs only */
+    if (!mp_fk1_from(&s->g, P, s->n_hist > 0 ? s->Q_hist[s->n_hist - 1] : NULL, Q))
         return lf_log(log, LF_DISCARD, "Manipulator: slider positions P1, P2, P3 = %g, %g, %g m are "
                       "not reachable (no platform position with Z >= a; limb length P0 = %g m)",
                       P[0], P[1], P[2], s->g.P0);
