@@ -1,0 +1,568 @@
+"""`ligafab verify`: masks, plan, FMUs and co-simulation of a design, judged against its targets.
+
+Pipeline (each stage's output feeds the next; everything is built in a temporary sibling of the
+output folder which then replaces it, so a killed run leaves the previous report or none):
+
+1. load the design and its process recipe;
+2. masks: write them and read the as-drawn geometry back (ligafab.layout), when available;
+3. plating plan of the process for the masks' open areas (ligafab.process.planner);
+4. as-fabricated parameters with their sources (ligafab.cosim.asfab);
+5. FMUs (ligafab.fmus.package), cached by model sources + parameter values;
+6. system.ssp: the drive, 12 thermal actuator sets, 3 linear motors and the manipulator;
+7. co-simulation with ligafab's fixed-step Gauss-Seidel master (ligafab.cosim.master);
+8. targets and verdict (ligafab.cosim.targets), workspace by Monte Carlo (ligafab.fmus.manipulator);
+9. report.json, traces.csv, plots, report.html.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+import shutil
+import sys
+import tempfile
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ligafab import __version__
+from ligafab.errors import LigafabError
+
+from . import asfab as asfab_mod
+from . import targets as T
+from .system import LIMBS, MODEL_FILES, SETS, build_system, expected_variables, lm_name, ta_name
+
+REPORT_FORMAT = "ligafab.verify/1"
+DEFAULT_STEP = 1e-3          # s, communication step of the verification run
+SETTLE_TIME = 0.3            # s simulated after the last waypoint so the last cycle completes
+WORKSPACE_SAMPLES = 200_000
+WORKSPACE_SEED = 20261213
+MODELS = ("Drive", "ThermalActuator", "LinearMotor", "Manipulator")
+
+
+def sha256_file(path: str | Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for chunk in iter(lambda: fh.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def _round(obj, digits: int = 10):
+    """Numbers to `digits` significant digits (stable JSON), recursively."""
+    if isinstance(obj, bool) or obj is None or isinstance(obj, str):
+        return obj
+    if isinstance(obj, (int, np.integer)):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        v = float(obj)
+        if not math.isfinite(v):
+            return None
+        return float(f"{v:.{digits}g}")
+    if isinstance(obj, dict):
+        return {str(k): _round(v, digits) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple, np.ndarray)):
+        return [_round(v, digits) for v in obj]
+    return str(obj)
+
+
+# ---------------------------------------------------------------------------------- FMU cache
+
+def _fmu_source_digest() -> str:
+    import ligafab.fmus as fmus_pkg
+    root = Path(fmus_pkg.__file__).resolve().parent
+    h = hashlib.sha256()
+    files = sorted(p for p in (root / "c").rglob("*") if p.is_file() and p.suffix in (".c", ".h", ".yaml", ".txt"))
+    files += [root / "package.py", root / "codegen.py"]
+    for p in files:
+        if p.exists():
+            h.update(str(p.relative_to(root)).encode())
+            h.update(b"\0")
+            h.update(p.read_bytes())
+    h.update(__version__.encode())
+    return h.hexdigest()
+
+
+def cached_fmu(model: str, start_values: dict[str, Any], cache: Path | None = None) -> Path:
+    """The FMI 2.0 FMU of `model` with these start values, built once (cache keyed by the model
+    sources and the values)."""
+    from ligafab.fmus import package
+    from ligafab.fmus.build import cache_root
+
+    key = hashlib.sha256(json.dumps({"model": model, "src": _fmu_source_digest(),
+                                     "start": _round(start_values, 17)}, sort_keys=True).encode()).hexdigest()
+    folder = (cache or cache_root()) / "verify-fmus" / key[:24]
+    path = folder / f"{model}.fmu"
+    if not path.exists():
+        package.build_fmu(model, path, fmi_version=2, start_values=start_values)
+    return path
+
+
+# ------------------------------------------------------------------------------- stages
+
+@dataclass
+class Stage:
+    """What one run produced, for the report."""
+    design: Any = None
+    design_path: Path | None = None
+    geometry: dict | None = None
+    manifest: Any = None
+    die_preview: bytes | str | None = None
+    masks_note: str = ""
+    plan: Any = None
+    af: Any = None
+    fmus: dict = field(default_factory=dict)
+    notes: list = field(default_factory=list)
+    timings: dict = field(default_factory=dict)
+
+
+def _masks(stage: Stage, workdir: Path) -> None:
+    """Write the masks and read the drawn geometry back (if ligafab.layout provides it)."""
+    try:
+        from ligafab.layout import masks as masks_mod
+    except ModuleNotFoundError as exc:
+        if not exc.name.startswith("ligafab.layout"):
+            raise
+        stage.masks_note = "mask layout not available: geometry and open areas from the design"
+        stage.notes.append(stage.masks_note)
+        return
+    out = workdir / "masks"
+    result = masks_mod.write_masks(stage.design, out)
+    stage.manifest = getattr(result, "manifest", result)
+    measure = getattr(masks_mod, "measure", None)
+    if measure is not None:
+        stage.geometry = dict(measure(out))
+    preview = out / "die.png"
+    if preview.exists():
+        stage.die_preview = preview.read_bytes()
+    elif (out / "die.svg").exists():
+        stage.die_preview = (out / "die.svg").read_text(encoding="utf-8")
+
+
+def _plan(stage: Stage) -> None:
+    from ligafab.process.planner import plan_design
+    manifest = stage.manifest
+    if manifest is not None and not hasattr(manifest, "open_areas"):
+        manifest = None
+    stage.plan = plan_design(stage.design, manifest)
+
+
+def slider_start(design, mech) -> np.ndarray:
+    """Slider positions P_i at the first waypoint (inverse kinematics, eqs 3.34-3.41)."""
+    from ligafab.fmus import manipulator as mp
+    q0 = np.asarray(design.trajectory.waypoints[0], dtype=float)
+    ik = mp.inverse_kinematics(mech, q0)
+    if not ik.reachable[0]:
+        raise LigafabError(f"{design.name}: the first waypoint {tuple(q0 * 1e6)} um is not reachable")
+    return ik.P[0]
+
+
+def mechanism_of(params: dict) -> Any:
+    from ligafab.fmus import manipulator as mp
+    fields = {f: params[f] for f in ("L1", "L2", "L3", "Lg", "Lh", "a", "t_p", "gamma", "K_theta", "E", "I",
+                                     "m_p", "m_c", "m_s", "g", "phi1", "phi2", "phi3") if f in params}
+    return mp.Mechanism(**fields)
+
+
+def limits_of(params: dict) -> Any:
+    from ligafab.fmus import manipulator as mp
+    keys = ("s_min", "s_max", "theta1_min", "theta1_max", "theta2_min", "theta2_max")
+    return mp.Limits(**{k: params[k] for k in keys if k in params})
+
+
+def static_actuator(design, af) -> dict:
+    """Steady-state figures of one actuator set at the drive current (ThermalActuator Python API):
+    what a designer checks first, and the reason behind a thermal failure."""
+    import warnings
+    from ligafab.fmus import thermal
+
+    ta = af.parameters["ThermalActuator"]
+    kw = {k: ta[k] for k in ("L", "w", "h", "beta", "gap", "n_pairs", "T_ambient") if k in ta}
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        vb = thermal.VBeam(**kw)
+        I = float(design.actuator.drive_current)
+        d_req = float(design.motor.engagement_gap) + float(design.motor.tooth_travel) / math.tan(
+            float(design.motor.tooth_angle))
+        out: dict[str, Any] = {"current": I, "required_deflection": d_req}
+        try:
+            r = thermal.steady(vb, I, d_req)
+            out.update(T_max=float(r.T_max), d_free=float(r.d_free), F_at_required=float(r.F),
+                       F_blocked=float(r.F_blocked), P=float(r.P), V=float(r.V), runaway=False)
+        except ValueError as exc:
+            out.update(runaway=True, message=str(exc))
+        try:
+            out["current_for_limit"] = float(thermal.current_for_temperature(
+                vb, float(design.targets.beam_temperature)))
+        except ValueError as exc:
+            out["current_for_limit"] = None
+            out["current_for_limit_message"] = str(exc)
+    out["warnings"] = sorted({str(w.message) for w in caught})
+    return out
+
+
+# ------------------------------------------------------------------------------- the run
+
+def _manipulator_api_figures(design, af, mech, limits):
+    from ligafab.fmus import manipulator as mp
+    ws = mp.workspace_run(mech, WORKSPACE_SAMPLES, seed=WORKSPACE_SEED, limits=limits, max_points=8000)
+    pts = [tuple(p) for p in (design.targets.reachable_points or ())]
+    reach = []
+    if pts:
+        ik = mp.inverse_kinematics(mech, np.asarray(pts, dtype=float))
+        s = mech.P0 - ik.P
+        for n in range(len(pts)):
+            ok = bool(ik.reachable[n])
+            if ok:
+                ok = bool(np.all(s[n] >= limits.s_min - 1e-12) and np.all(s[n] <= limits.s_max + 1e-12)
+                          and np.all(ik.theta1[n] >= limits.theta1_min - 1e-12)
+                          and np.all(ik.theta1[n] <= limits.theta1_max + 1e-12)
+                          and np.all(ik.theta2[n] >= limits.theta2_min - 1e-12)
+                          and np.all(ik.theta2[n] <= limits.theta2_max + 1e-12))
+            reach.append(ok)
+    return ws, pts, reach
+
+
+def evaluate_targets(design, res, ports, static: dict, ws, pts, reach, af, stop_path: float) -> list:
+    """The design's targets from the co-simulation traces and the manipulator API figures."""
+    tg = design.targets
+    out = []
+    t = res.time
+    # --- tracking: platform at each waypoint time vs the waypoint
+    wp = np.asarray(design.trajectory.waypoints, dtype=float)
+    knots = np.concatenate([[0.0], np.cumsum(design.trajectory.durations)])
+    Q = np.column_stack([res["Manipulator.X"], res["Manipulator.Y"], res["Manipulator.Z"]])
+    times = list(knots[1:-1]) + [knots[-1] + SETTLE_TIME * 0.999]
+    errs = T.point_errors(t, Q, times, wp[1:])
+    k = int(np.argmax(errs))
+    out.append(T.upper("tracking_error", tg.tracking_error, float(errs[k]), "m",
+                       "platform position error", f"at waypoint {k + 2} ({_pt(wp[k + 1])})",
+                       "the sliders do not land the platform on the required point",
+                       {"per_waypoint": [float(e) for e in errs]}))
+    # --- force margin along the whole path
+    F_req = np.column_stack([res[f"Manipulator.{ports.mp_F[i]}"] for i in LIMBS])
+    if ports.lm_F_avail:
+        F_av = np.column_stack([res[f"{lm_name(i)}.{ports.lm_F_avail}"] for i in LIMBS])
+        moving = t <= stop_path
+        m, n, j = T.force_margin(F_av[moving], F_req[moving])
+        stalled = []
+        if ports.lm_stall:
+            for i in LIMBS:
+                st = res[f"{lm_name(i)}.{ports.lm_stall}"]
+                if np.any(st > 0.5):
+                    stalled.append((i, float(t[int(np.argmax(st > 0.5))])))
+        hint = "the motor cannot push the mechanism along the path"
+        if stalled:
+            hint += "; stalled: " + ", ".join(f"motor {i} at t = {ts:.3g} s" for i, ts in stalled)
+        if static.get("F_at_required") is not None:
+            hint += (f"; one actuator set gives {T.fmt(static['F_at_required'], 'N')} at the "
+                     f"{T.fmt(static['required_deflection'], 'm')} deflection the teeth need")
+        tgt = T.lower("force_margin", tg.force_margin, m, "1", "available over required slider force",
+                      f"(limb {j + 1} at t = {t[moving][n]:.3g} s)", hint,
+                      {"stalled": stalled})
+        if stalled and tgt.passed:
+            tgt.passed = False
+            tgt.reason += f"; but motor {stalled[0][0]} stalled at t = {stalled[0][1]:.3g} s"
+        out.append(tgt)
+    else:
+        out.append(T.not_evaluated("force_margin", tg.force_margin, "1",
+                                   "the LinearMotor FMU has no available-force output", "lower"))
+    # --- temperature
+    T_all = np.column_stack([res[f"{ta_name(i, k)}.T_max"] for i in LIMBS for k in SETS])
+    n, c = np.unravel_index(int(np.argmax(T_all)), T_all.shape)
+    i_lim, k_set = LIMBS[c // len(SETS)], SETS[c % len(SETS)]
+    out.append(T.upper("beam_temperature", tg.beam_temperature, float(T_all[n, c]), "K",
+                       "peak V-beam temperature", f"(motor {i_lim} set {k_set}, t = {t[n]:.3g} s)",
+                       _thermal_hint(static, af, design)))
+    # --- power
+    P_sets = {(i, k): res[f"{ta_name(i, k)}.P"] for i in LIMBS for k in SETS}
+    P_total = sum(P_sets.values())
+    limit_total = min(tg.power_total, design.supply.power_max) if design.supply else tg.power_total
+    n = int(np.argmax(P_total))
+    out.append(T.upper("power_total", limit_total, float(P_total[n]), "W", "total actuation power",
+                       f"(t = {t[n]:.3g} s)", "the supply cannot deliver it"))
+    P_motor = np.column_stack([sum(P_sets[(i, k)] for k in SETS) for i in LIMBS])
+    n, j = np.unravel_index(int(np.argmax(P_motor)), P_motor.shape)
+    out.append(T.upper("power_per_motor", tg.power_per_motor, float(P_motor[n, j]), "W",
+                       "power of one motor", f"(motor {j + 1}, t = {t[n]:.3g} s)",
+                       "the motor's drive channel is overloaded"))
+    if design.supply:
+        V_all = np.column_stack([res[f"{ta_name(i, k)}.V"] for i in LIMBS for k in SETS])
+        out.append(T.upper("supply_voltage", design.supply.voltage_max, float(V_all.max()), "V",
+                           "highest actuator-set voltage", "", "the supply cannot drive the sets"))
+        I_all = np.column_stack([res[f"Drive.{ports.drive_current[(i, k)]}"] for i in LIMBS for k in SETS])
+        I_tot = np.abs(I_all).sum(axis=1)
+        n = int(np.argmax(I_tot))
+        out.append(T.upper("supply_current", design.supply.current_max, float(I_tot[n]), "A",
+                           "total drive current", f"(t = {t[n]:.3g} s)", "the supply's current limit"))
+    # --- workspace and named points
+    out.append(T.lower("workspace_pi", tg.workspace_pi, ws.pi, "1", "workspace performance index (eq 4.2)",
+                       f"({ws.n_in} of {ws.n} Monte Carlo samples inside the limits)",
+                       "the mechanism's joint and slider limits leave too small a workspace"))
+    if pts:
+        bad = [p for p, ok in zip(pts, reach) if not ok]
+        tgt = T.lower("reachable_points", len(pts), len(pts) - len(bad), "1",
+                      "reachable named points", f"of {len(pts)}",
+                      "unreachable within the joint and slider limits: " + "; ".join(_pt(p) for p in bad))
+        tgt.detail = {"points": [list(p) for p in pts], "reachable": reach}
+        out.append(tgt)
+    # --- slider travel vs the motor's travel and the slider length
+    xs = np.column_stack([res[f"{lm_name(i)}.{ports.lm_x}"] for i in LIMBS])
+    excursion = float((xs.max(axis=0) - xs.min(axis=0)).max())
+    j = int(np.argmax(xs.max(axis=0) - xs.min(axis=0)))
+    avail = min(float(design.motor.travel), float(design.motor.slider_length))
+    out.append(T.upper("slider_travel", avail, excursion, "m", "slider excursion along the path",
+                       f"(motor {j + 1})", "the slider would leave its teeth/guides"))
+    # --- joint limits along the path
+    if "Manipulator.within_limits" in res:
+        wl = res["Manipulator.within_limits"]
+        outside = wl < 0.5
+        frac = float(outside.mean())
+        tgt = T.upper("joint_limits", 0.0, frac, "1", "fraction of the path outside the joint/slider limits",
+                      "", "the path leaves the workspace")
+        tgt.margin = 0.0 if frac == 0 else -1.0
+        tgt.reason = ("every joint and slider stays within its limits along the path" if frac == 0 else
+                      f"{frac:.1%} of the path is outside the joint/slider limits (from t = "
+                      f"{t[int(np.argmax(outside))]:.3g} s)")
+        out.append(tgt)
+    return out
+
+
+def _pt(p) -> str:
+    return "(" + ", ".join(f"{v * 1e6:.4g}" for v in p) + ") um"
+
+
+def _thermal_hint(static: dict, af, design) -> str:
+    ta = af.parameters["ThermalActuator"]
+    src_h = af.source_of("ThermalActuator", "h")
+    src_g = af.source_of("ThermalActuator", "gap")
+    parts = [f"as fabricated the V-beams are {ta['h'] * 1e6:.3g} um thick ({src_h}) over a "
+             f"{ta['gap'] * 1e6:.3g} um air gap ({src_g})"]
+    if static.get("runaway"):
+        parts.append(f"at the {design.actuator.drive_current:g} A drive current they have no steady state "
+                     "(thermal runaway: Joule heating outgrows the losses)")
+    elif static.get("T_max") is not None:
+        parts.append(f"at {design.actuator.drive_current:g} A the steady peak is {static['T_max']:.0f} K")
+    if static.get("current_for_limit"):
+        parts.append(f"{design.targets.beam_temperature:g} K is reached at "
+                     f"{static['current_for_limit']:.3g} A")
+    if ta["h"] < 39e-6 or ta["gap"] > 2.5e-6:
+        parts.append("the ch. 4.3 sizing (0.485 A for 600 K at L = 3300 um) assumes a 40 um thick "
+                     "beam over the 2 um oxide gap; a thinner beam carries a higher current density "
+                     "and a wider gap conducts less heat to the substrate")
+    return "; ".join(parts)
+
+
+def run(design_path: str | Path | None = None, out_dir: str | Path | None = None,
+        step: float | None = None, progress: bool = True, fmu_overrides: dict | None = None,
+        ecos: bool = False, log=print) -> dict:
+    """Verify one design; returns the report (also written to out_dir/report.json)."""
+    from ligafab.process import recipes
+
+    t_start = time.perf_counter()
+    stage = Stage()
+    stage.design_path = Path(design_path) if design_path else Path(recipes.default_design_path())
+    stage.design = design = recipes.load_design(stage.design_path)
+    if design.trajectory is None or design.targets is None:
+        raise LigafabError(f"{stage.design_path}: a design to verify needs `trajectory` and `targets`")
+    out = Path(out_dir) if out_dir else Path.cwd() / "ligafab-out" / design.name
+    out = out.resolve()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    work = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=out.parent))
+    try:
+        report = _run_in(stage, work, step, progress, fmu_overrides or {}, ecos, log, t_start)
+        _swap_in(work, out)
+    except BaseException:
+        shutil.rmtree(work, ignore_errors=True)
+        raise
+    report["_out"] = str(out)
+    return report
+
+
+def _swap_in(work: Path, out: Path) -> None:
+    """Replace `out` by `work`: the old report stays until the new one is complete."""
+    if out.exists():
+        old = out.parent / f".{out.name}.old-{os.getpid()}"
+        os.replace(out, old)
+        os.replace(work, out)
+        shutil.rmtree(old, ignore_errors=True)
+    else:
+        os.replace(work, out)
+
+
+def _run_in(stage: Stage, work: Path, step, progress, fmu_overrides, ecos, log, t_start) -> dict:
+    from fmpy import read_model_description
+
+    from . import report as R
+    from .master import Master
+    from .ssp import write_ssp
+
+    design = stage.design
+    tic = time.perf_counter()
+    _masks(stage, work)
+    stage.timings["masks"] = time.perf_counter() - tic
+    tic = time.perf_counter()
+    _plan(stage)
+    stage.timings["plan"] = time.perf_counter() - tic
+    af = asfab_mod.as_fabricated(design, plan=stage.plan, geometry=stage.geometry)
+    declared = asfab_mod.declared_parameters()
+    mech = mechanism_of(af.parameters["Manipulator"])
+    limits = limits_of(af.parameters["Manipulator"])
+    P_start = slider_start(design, mech)
+    motor_params = motor_parameters(design, af, mech, limits, P_start)
+    for comp_params in motor_params.values():
+        for k, (v, unit, src, note) in comp_params.items():
+            pass
+    lm1 = motor_params[lm_name(1)]
+    for k, (v, unit, src, note) in lm1.items():
+        af.set("LinearMotor", k, v, unit, src, note)
+    drive_params(design, af, P_start)
+    af = af.restrict(declared)
+    stage.af = af
+    static = static_actuator(design, af)
+
+    # --- FMUs
+    tic = time.perf_counter()
+    fmu_paths = {}
+    for model in MODELS:
+        if model in fmu_overrides:
+            fmu_paths[model] = Path(fmu_overrides[model])
+        else:
+            fmu_paths[model] = cached_fmu(model, af.parameters.get(model, {}))
+    stage.timings["fmus"] = time.perf_counter() - tic
+    mds = {m: read_model_description(str(p)) for m, p in fmu_paths.items()}
+    h = float(step or DEFAULT_STEP)
+    stop_path = float(sum(design.trajectory.durations))
+    stop = stop_path + SETTLE_TIME
+    system, ports = build_system(design.name, mds, af.parameters, tuple(P_start), stop, h,
+                                 x_sign=-1.0)
+    for i in LIMBS:
+        comp = system.component(lm_name(i))
+        for k, (v, unit, src, note) in motor_params[lm_name(i)].items():
+            if k in comp.parameters or k in {vv.name for vv in mds["LinearMotor"].modelVariables}:
+                comp.parameters[k] = v
+    for c in system.connections:
+        if c.end_element == "Manipulator" and c.factor != 1.0:
+            i = int(c.end_connector.lstrip("P_"))
+            c.offset = float(P_start[i - 1]) + float(motor_params[lm_name(i)].get("x0", (0.0,))[0])
+    ssp_path = work / "system.ssp"
+    write_ssp(ssp_path, system, {MODEL_FILES[m]: fmu_paths[m] for m in MODELS})
+
+    # --- co-simulation
+    tic = time.perf_counter()
+    with Master(ssp_path, algorithm="gauss-seidel", expected=expected_variables(ports),
+                init_sweeps=2) as master:
+        res = master.run(progress=progress, description=f"verify {design.name}")
+    stage.timings["cosim"] = time.perf_counter() - tic
+
+    tic = time.perf_counter()
+    ws, pts, reach = _manipulator_api_figures(design, af, mech, limits)
+    targets = evaluate_targets(design, res, ports, static, ws, pts, reach, af, stop_path)
+    verdict = T.verdict(targets)
+    stage.timings["targets"] = time.perf_counter() - tic
+
+    # --- outputs
+    tic = time.perf_counter()
+    from ligafab.atomic import write_text
+    write_text(work / "traces.csv", R.traces_csv(res.names, res.time, res.values))
+    plots = {}
+    F_req = np.column_stack([res[f"Manipulator.{ports.mp_F[i]}"] for i in LIMBS])
+    F_av = (np.column_stack([res[f"{lm_name(i)}.{ports.lm_F_avail}"] for i in LIMBS])
+            if ports.lm_F_avail else None)
+    plots["forces"] = R.plot_forces(res.time, F_req, F_av, work / "forces.png", design.targets.force_margin)
+    plots["temperatures"] = R.plot_temperatures(
+        res.time, {f"{i}.{k}": res[f"{ta_name(i, k)}.T_max"] for i in LIMBS for k in SETS},
+        design.targets.beam_temperature, work / "temperatures.png")
+    xs = np.column_stack([res[f"{lm_name(i)}.{ports.lm_x}"] for i in LIMBS])
+    x_cmd = None
+    if all(ports.drive_x_cmd.get(i) for i in LIMBS):
+        x_cmd = np.column_stack([res[f"Drive.{ports.drive_x_cmd[i]}"] for i in LIMBS])
+    plots["sliders"] = R.plot_sliders(res.time, xs, x_cmd, work / "sliders.png")
+    Q = np.column_stack([res["Manipulator.X"], res["Manipulator.Y"], res["Manipulator.Z"]])
+    Q_cmd = (np.column_stack([res[f"Drive.{n}"] for n in ports.drive_Q_cmd]) if ports.drive_Q_cmd else None)
+    plots["platform path"] = R.plot_path(Q, Q_cmd, design.trajectory.waypoints, work / "path.png")
+    plots["workspace"] = R.plot_workspace(ws.points, pts, reach, work / "workspace.png", ws.pi)
+
+    prov = provenance(stage, fmu_paths, ssp_path, work)
+    report = {
+        "format": REPORT_FORMAT,
+        "design": design.name,
+        "title": design.title,
+        "process": design.process.name,
+        "verdict": verdict,
+        "targets": [t.as_dict() for t in targets],
+        "failed": [t.name for t in targets if not t.passed],
+        "static_actuator": static,
+        "simulation": {"master": "ligafab fixed-step (FMPy)", "coupling": res.algorithm,
+                       "step_size": h, "stop_time": stop, "steps": res.steps,
+                       "components": len(system.components), "connections": len(system.connections),
+                       "fmu_warnings": sorted(set(res.warnings))[:50]},
+        "workspace": {"pi": ws.pi, "samples": ws.n, "inside": ws.n_in, "seed": WORKSPACE_SEED},
+        "notes": stage.notes,
+        "provenance": prov,
+    }
+    report = _round(report)
+    write_text(work / "report.json", json.dumps(report, indent=1, sort_keys=True) + "\n")
+    write_text(work / "report.html", R.html_report(report, plots, stage.die_preview))
+    stage.timings["report"] = time.perf_counter() - tic
+    stage.timings["total"] = time.perf_counter() - t_start
+    report["_timings"] = dict(stage.timings)
+    report["_result"] = res
+    return report
+
+
+def provenance(stage: Stage, fmu_paths: dict, ssp_path: Path, work: Path) -> dict:
+    import fmpy
+    import matplotlib
+    sha = {}
+    design = stage.design
+    sha[f"recipes/designs/{Path(design.source_path).name}"] = sha256_file(design.source_path)
+    if getattr(design.process, "source_path", None):
+        sha[f"recipes/process/{Path(design.process.source_path).name}"] = sha256_file(design.process.source_path)
+    masks = work / "masks"
+    if masks.exists():
+        for p in sorted(masks.rglob("*")):
+            if p.is_file():
+                sha[f"masks/{p.relative_to(masks)}"] = sha256_file(p)
+    for m, p in sorted(fmu_paths.items()):
+        sha[f"fmus/{m}.fmu"] = sha256_file(p)
+    sha["system.ssp"] = sha256_file(ssp_path)
+    tools = {"ligafab": __version__, "python": sys.version.split()[0], "fmpy": fmpy.__version__,
+             "numpy": np.__version__, "matplotlib": matplotlib.__version__}
+    try:
+        import gdstk
+        tools["gdstk"] = getattr(gdstk, "__version__", "?")
+    except ImportError:
+        pass
+    return {"sha256": sha, "tools": tools, "parameters": stage.af.table(),
+            "masks": stage.masks_note or "masks written and read back",
+            "plan_open_areas": getattr(stage.plan, "open_area_source", None)}
+
+
+# --------------------------------------------------------------- motor and drive parameters
+
+def motor_parameters(design, af, mech, limits, P_start) -> dict[str, dict[str, tuple]]:
+    """LinearMotor parameters per limb: {LM_i: {name: (value, unit, source, note)}}."""
+    out = {}
+    lm = af.parameters["LinearMotor"]
+    for i in LIMBS:
+        s0 = mech.P0 - float(P_start[i - 1])        # inward displacement at the start
+        vals = {
+            "x0": (0.0, "m", "derived", "slider travel counted from the first waypoint"),
+            "x_min": (max(limits.s_min - s0, -float(design.motor.travel)), "m",
+                      "derived: slider limit s_min - s(t0)", "backward stop"),
+            "x_max": (min(limits.s_max - s0, float(design.motor.travel)), "m",
+                      "derived: slider limit s_max - s(t0)", "forward stop"),
+        }
+        out[lm_name(i)] = vals
+    return out
+
+
+def drive_params(design, af, P_start) -> None:
+    """Drive parameters not already in the as-fabricated table (slider start positions)."""
+    for i in LIMBS:
+        af.set("Drive", f"P_start_{i}", float(P_start[i - 1]), "m", "derived: IK of the first waypoint")
