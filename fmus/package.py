@@ -130,7 +130,7 @@ def binary(spec: codegen.ModelSpec, fmi_version: int, files: Mapping[str, bytes]
     return out, True
 
 
-def _zip(entries: Mapping[str, bytes]) -> bytes:
+def zip_entries(entries: Mapping[str, bytes]) -> bytes:
     buf = io.BytesIO()
     with zipfile.ZipFile(buf, "w") as z:
         for name in sorted(entries):
@@ -162,7 +162,7 @@ def fmu_bytes(model_name: str | Path | codegen.ModelSpec, fmi_version: int = 2,
     """The FMU as bytes (deterministic)."""
     spec = model_name if isinstance(model_name, codegen.ModelSpec) else resolve_model(model_name)
     spec = spec.with_start_values(start_values, source=f"start values for {spec.model}")
-    return _zip(fmu_entries(spec, fmi_version)[0])
+    return zip_entries(fmu_entries(spec, fmi_version)[0])
 
 
 def build_fmu(model_name: str | Path, out_path: str | Path, fmi_version: int = 2,

@@ -1,0 +1,111 @@
+"""`ligafab fmus [DESIGN] --out DIR`: the device FMUs with a design's as-fabricated parameters.
+
+Writes one FMI 2.0 Co-Simulation FMU per model folder with a variables.yaml and a model.c
+(ThermalActuator.fmu, LinearMotor.fmu, Manipulator.fmu, Drive.fmu, ...) into DIR and the FMI 3.0
+builds into DIR/fmi3/. The design's as-fabricated values (ligafab.cosim.asfab) become the
+parameter start values; without that module the variables.yaml defaults are used (and said so).
+With no DESIGN the shipped default design is used.
+"""
+from __future__ import annotations
+
+import hashlib
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+from typing import Any, Mapping
+
+from ligafab.errors import LigafabError
+
+NAME = "fmus"
+HELP = "build the device FMUs (FMI 2.0, and FMI 3.0 under DIR/fmi3/) with a design's as-fabricated parameters"
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("design", nargs="?", help="design YAML (default: the shipped default design)")
+    parser.add_argument("--out", "-o", default="fmus", metavar="DIR", help="output folder (default: ./fmus)")
+    parser.add_argument("--fmi", choices=["2", "3", "both"], default="both", help="FMI version(s) to write")
+    parser.add_argument("--model", action="append", metavar="NAME",
+                        help="only this model (identifier or folder name; repeatable)")
+    parser.add_argument("--defaults", action="store_true",
+                        help="use the variables.yaml start values, not the design's as-fabricated values")
+
+
+def design_start_values(design_path: str | None) -> tuple[dict[str, dict[str, Any]] | None, str]:
+    """({model: {var: value}} or None for the variables.yaml defaults, and a sentence saying which)."""
+    try:
+        from ligafab.cosim.asfab import as_fabricated_parameters
+    except ModuleNotFoundError as exc:
+        if exc.name != "ligafab.cosim.asfab":
+            raise
+        return None, "ligafab.cosim.asfab is not available: using the variables.yaml start values"
+    from ligafab.process import recipes
+    path = Path(design_path) if design_path else recipes.default_design_path()
+    design = recipes.load_design(path)
+    return as_fabricated_parameters(design), f"as-fabricated parameters of {path}"
+
+
+def write_fmus(out_dir: str | Path, start_values: Mapping[str, Mapping[str, Any]] | None = None,
+               fmi_versions=(2, 3), models: list[str] | None = None) -> list[dict]:
+    """Build every model's FMU(s) into out_dir (FMI 3.0 under out_dir/fmi3). Returns one record per FMU."""
+    from ligafab.atomic import write_bytes
+    from ligafab.fmus import package
+
+    if models:
+        chosen = {}
+        for name in models:
+            spec = package.resolve_model(name)
+            chosen[spec.model] = spec
+        specs = dict(sorted(chosen.items()))
+    else:
+        specs = package.model_specs()
+    if not specs:
+        raise LigafabError("no model folder with a variables.yaml and a model.c under fmus/c/models")
+    out_dir = Path(out_dir)
+    start_values = start_values or {}
+    jobs = []
+    for model, spec in specs.items():
+        overrides = start_values.get(model)
+        spec = spec.with_start_values(overrides, source=f"as-fabricated parameters for {model}")
+        for version in fmi_versions:
+            target = (out_dir if version == 2 else out_dir / "fmi3") / f"{model}.fmu"
+            jobs.append((spec, version, target, len(overrides or {})))
+
+    def run(job):
+        spec, version, target, n_over = job
+        t0 = time.perf_counter()
+        entries, built = package.fmu_entries(spec, version)
+        data = package.zip_entries(entries)
+        write_bytes(target, data)
+        return {"model": spec.model, "fmi": version, "path": target, "bytes": len(data),
+                "sha256": hashlib.sha256(data).hexdigest(), "compiled": built, "overrides": n_over,
+                "seconds": time.perf_counter() - t0}
+
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        return list(pool.map(run, jobs))
+
+
+def run(args) -> int:
+    from ligafab.fmus import codegen, package
+
+    if args.defaults:
+        values, how = None, "variables.yaml start values (--defaults)"
+    else:
+        values, how = design_start_values(args.design)
+    versions = (2, 3) if args.fmi == "both" else (int(args.fmi),)
+    t0 = time.perf_counter()
+    records = write_fmus(args.out, values, versions, args.model)
+    print(f"ligafab fmus: {how}")
+    for r in records:
+        state = "compiled" if r["compiled"] else "cached binary"
+        print(f"  {r['path']}  FMI {r['fmi']}.0  {r['bytes']} bytes  sha256 {r['sha256'][:12]}  "
+              f"{r['overrides']} start values set  ({state}, {r['seconds']:.2f} s)")
+    built = {r["model"] for r in records}
+    if values and not args.model:
+        unused = sorted(set(values) - built)
+        if unused:
+            print(f"  (no FMU yet for: {', '.join(unused)})")
+    for folder in codegen.incomplete_model_dirs(package.MODELS):
+        print(f"  skipped {folder.name}: variables.yaml but no model.c yet", file=sys.stderr)
+    print(f"ligafab fmus: {len(records)} FMUs in {time.perf_counter() - t0:.2f} s")
+    return 0
