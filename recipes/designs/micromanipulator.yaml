@@ -7,7 +7,7 @@ title: 3-PRRRR spatial micromanipulator with saw-toothed thermal linear motors
 source: dissertation ch. 3.1, table 3.2, ch. 3.6.2, ch. 4.3
 
 die:
-  size: 24 mm
+  size: 52 mm          # three motors with four 3 mm actuator sets in a row and 4.1 mm travel (layout; was 24 mm)
   dicing_lane: 100 um
   label: ligafab micromanipulator
 
@@ -15,7 +15,7 @@ die:
 actuator:
   layer: L2
   beam_length: 3000 um        # full anchor-to-anchor length L
-  beam_width: 10 um
+  beam_width: 10.1 um         # drawn 0.1 um over the 10 um rule so rotated copies stay >= 10 um (layout)
   beta: 3 deg                 # offset angle (>= 3 deg, ch. 4.1)
   n_pairs: 2
   pair_pitch: 60 um           # centre-to-centre spacing of arrayed V-beams
@@ -31,15 +31,15 @@ motor:
   tooth_profile: right-triangle     # or isosceles-trapezoid (8.2 mm travel)
   tooth_angle: 30 deg               # wedge angle theta
   tooth_travel: 20 um               # slider advance per tooth; actuator deflection = travel / tan(theta)
-  tip_flat: 10 um                   # tip and root flat so tips and roots respect the minimum width
+  tip_flat: 12 um                   # tip and root flat so tips and roots respect the minimum width (10 um rule + margin)
   travel: 4.1 mm
   friction: 0.53                    # mu between the contact teeth (ch. 4.3, [81])
   slider_width: 120 um
-  slider_length: 5.5 mm
+  slider_length: 17.9 mm            # four 3 mm actuator sets in a row + 4.1 mm travel (layout; was 5.5 mm)
   dimple: {size: 20 um, pitch: 400 um}
-  support_beam: {length: 800 um, width: 10 um, folds: 2}
+  support_beam: {length: 800 um, width: 12 um, folds: 2}   # 12 um: clears the 10 um rule after rotation
   cap: {length: 600 um, width: 200 um, anchor: 150 um}
-  engagement_gap: 5 um              # impactor-to-tooth clearance at rest
+  engagement_gap: 10.5 um           # impactor-to-tooth clearance at rest (>= the 10 um min space of L2)
   pads: 6
 
 # Pseudo-rigid-body mechanism (table 3.2; PRRRR limbs at phi = 90/210/330 deg).

@@ -1,0 +1,146 @@
+"""The mask set of a design: one GDS per mask, a combined GDS, manifest, layer properties, previews.
+
+    build(design) -> (DeviceParams, Cell)         write_mask_set(design, out_dir) -> manifest dict
+
+The whole set is written into a temporary folder next to `out_dir` and swapped in at the end, so
+an existing mask set is replaced whole or not at all. Every output is byte-identical for the same
+design (fixed GDS timestamp, sorted JSON, no dates).
+
+manifest.json (format "ligafab-masks/1"):
+    design, process, top_cell, unit_m (1e-6), dbu_m (1e-9), die_size_m,
+    combined: {file, sha256},
+    masks: [{name, process_layer, file, gds_layer, gds_datatype, resist, tone, field,
+             open_area_m2, density: {tile_m, nx, ny, origin_m, min, max, mean, map}, sha256}],
+    layer_properties, previews: {svg, png}, drc: {report, markers, violations, waived, clean}
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import shutil
+import tempfile
+from pathlib import Path
+
+from ligafab.errors import LigafabError
+from ligafab.layout import cells, params
+
+FORMAT = "ligafab-masks/1"
+TILE = 1000.0          # density tile, um
+COLORS = ("#3a7bd5", "#e0a020", "#40c070", "#d04060", "#a060e0", "#60c0d0")
+
+
+def build(design):
+    """Map and check the design, then build the die cell tree (nothing is written)."""
+    dev = params.cell_params_from_design(design)
+    return dev, cells.build_die(dev)
+
+
+def layer_map(dev) -> dict:
+    return {m.name: (m.gds_layer, m.gds_datatype) for m in dev.layers}
+
+
+def _sha(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def lyp_text(dev) -> str:
+    """KLayout layer properties: one entry per mask layer, colour and name."""
+    rows = ['<?xml version="1.0" encoding="utf-8"?>', "<layer-properties>"]
+    for i, m in enumerate(dev.layers):
+        color = COLORS[i % len(COLORS)]
+        rows += [" <properties>",
+                 f"  <frame-color>{color}</frame-color>", f"  <fill-color>{color}</fill-color>",
+                 "  <frame-brightness>0</frame-brightness>", "  <fill-brightness>0</fill-brightness>",
+                 f"  <dither-pattern>I{1 + i % 4}</dither-pattern>", "  <line-style/>",
+                 "  <valid>true</valid>", "  <visible>true</visible>", "  <transparent>false</transparent>",
+                 "  <width>1</width>", "  <marked>false</marked>", "  <xfill>false</xfill>",
+                 "  <animation>0</animation>",
+                 f"  <name>{m.name} {m.purpose[:60]} ({m.tone})</name>",
+                 f"  <source>{m.gds_layer}/{m.gds_datatype}@1</source>", " </properties>"]
+    rows.append("</layer-properties>")
+    return "\n".join(rows) + "\n"
+
+
+def write_into(design, folder: Path, run_drc: bool = True, built=None) -> dict:
+    """Write the complete set into an existing empty folder; returns the manifest."""
+    from ligafab.layout import writer
+    dev, top = built or build(design)
+    lmap = layer_map(dev)
+    name = design.name
+    combined = folder / f"{name}.gds"
+    lib = writer.to_library(top, lmap, name=name.upper())
+    writer.write_gds(lib, combined)
+    half = dev.die.size / 2
+    masks = []
+    for m in dev.layers:
+        path = folder / f"{name}-{m.name}.gds"
+        writer.write_gds(writer.to_library(top, lmap, only=m.name, name=f"{name}-{m.name}".upper()),
+                         path)
+        polys = writer.merged(lib, m.gds_layer, m.gds_datatype)
+        area, dens, edges = writer.area_and_density(polys, half, TILE)
+        masks.append({
+            "name": f"{name}-{m.name}", "process_layer": m.name, "file": path.name,
+            "gds_layer": m.gds_layer, "gds_datatype": m.gds_datatype, "resist": m.resist,
+            "tone": m.tone, "field": "dark" if m.tone == "digitized data clear" else "clear",
+            "open_area_m2": round(area * 1e-12, 15),
+            "density": {"tile_m": TILE * 1e-6, "nx": len(edges) - 1, "ny": len(edges) - 1,
+                        "origin_m": [-half * 1e-6, -half * 1e-6],
+                        "min": round(float(dens.min()), 6), "max": round(float(dens.max()), 6),
+                        "mean": round(area / (dev.die.size ** 2), 6),
+                        "map": [[round(float(v), 4) for v in row] for row in dens]},
+            "sha256": _sha(path)})
+    colors = {lmap[m.name]: COLORS[i % len(COLORS)] for i, m in enumerate(dev.layers)}
+    lyp = folder / f"{name}.lyp"
+    lyp.write_text(lyp_text(dev), encoding="utf-8")
+    svg, png = folder / f"{name}.svg", folder / f"{name}.png"
+    writer.write_svg(lib, svg, colors)
+    writer.write_png(lib, png, colors)
+    manifest = {
+        "format": FORMAT, "design": name, "process": design.process.name,
+        "top_cell": writer.top_cell(lib).name, "unit_m": writer.UNIT, "dbu_m": writer.PRECISION,
+        "die_size_m": dev.die.size * 1e-6,
+        "combined": {"file": combined.name, "sha256": _sha(combined)},
+        "masks": masks, "layer_properties": lyp.name,
+        "previews": {"svg": svg.name, "png": png.name},
+    }
+    if run_drc:
+        from ligafab.layout import drc
+        result = drc.check(combined, dev)
+        (folder / "drc.txt").write_text(result.report(), encoding="utf-8")
+        result.write_lyrdb(folder / "drc.lyrdb")
+        manifest["drc"] = {"report": "drc.txt", "markers": "drc.lyrdb",
+                           "violations": len(result.unwaived), "waived": len(result.waived),
+                           "clean": result.clean}
+    (folder / "manifest.json").write_text(json.dumps(manifest, indent=1, sort_keys=True) + "\n",
+                                          encoding="utf-8")
+    return manifest
+
+
+def write_mask_set(design, out_dir, run_drc: bool = True) -> dict:
+    """Build and check first, then write the set beside `out_dir` and swap it in atomically."""
+    out = Path(out_dir)
+    built = build(design)                       # InputError here: nothing written
+    out.parent.mkdir(parents=True, exist_ok=True)
+    if out.exists() and not out.is_dir():
+        raise LigafabError(f"{out} exists and is not a folder")
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.new-", dir=out.parent))
+    try:
+        manifest = write_into(design, tmp, run_drc, built)
+        os.chmod(tmp, 0o755)
+        if out.exists():
+            old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old-", dir=out.parent))
+            os.rmdir(old)
+            os.rename(out, old)
+            try:
+                os.rename(tmp, out)
+            except BaseException:
+                os.rename(old, out)
+                raise
+            shutil.rmtree(old, ignore_errors=True)
+        else:
+            os.rename(tmp, out)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return manifest
