@@ -105,8 +105,9 @@ class VBeam:
                     float(v)
                 except (TypeError, ValueError):
                     raise ValueError(f"{f.name} = {v!r} must be a number") from None
+        object.__setattr__(self, "_cparams", self._c())  # the C struct, built once
         sink = MessageSink()
-        status = _lib().ta_check(ctypes.byref(self._c()), sink.ref)
+        status = _lib().ta_check(ctypes.byref(self._cparams), sink.ref)
         sink.raise_or_warn(status, stacklevel=4)
         # parameter warnings are given once, here; the calls below repeat only new ones
         object.__setattr__(self, "_param_warnings", tuple(sink.warnings))
@@ -166,17 +167,36 @@ def _finish(vbeam: VBeam, sink: MessageSink, status: int) -> None:
     sink.raise_or_warn(status, stacklevel=4)
 
 
+def _scalar(name: str, value) -> float | None:
+    """value as a finite float if it is a plain scalar, None if it is an array; ValueError if bad."""
+    if isinstance(value, (float, int, np.floating, np.integer)) and not isinstance(value, bool):
+        v = float(value)
+        if not math.isfinite(v):
+            raise ValueError(f"{name} must be finite (got {v})")
+        return v
+    return None
+
+
 def steady(vbeam: VBeam, current, d=0.0) -> Result:
     """Steady state at total current(s) `current` (A); F is the force at yoke displacement `d` (m).
-    `current` and `d` broadcast against each other."""
+    `current` and `d` broadcast against each other; scalars give a Result of numpy scalars."""
     _check_vbeam(vbeam)
+    cur1, d1 = _scalar("current", current), _scalar("d", d)
+    if cur1 is not None and d1 is not None:  # fast path for one operating point
+        cin, din = ctypes.c_double(cur1), ctypes.c_double(d1)
+        out = np.empty(NOUT)
+        sink = MessageSink()
+        status = _lib().ta_steady_batch(ctypes.byref(vbeam._cparams), 1, ctypes.byref(cin),
+                                        ctypes.byref(din), _ptr(out), sink.ref)
+        _finish(vbeam, sink, status)
+        return Result(*out)
     cur, dd = np.broadcast_arrays(_as_array("current", current), _as_array("d", d))
     shape = cur.shape
     cur = np.ascontiguousarray(cur.ravel(), dtype=float)
     dd = np.ascontiguousarray(dd.ravel(), dtype=float)
     out = np.empty((cur.size, NOUT))
     sink = MessageSink()
-    status = _lib().ta_steady_batch(ctypes.byref(vbeam._c()), cur.size, _ptr(cur), _ptr(dd),
+    status = _lib().ta_steady_batch(ctypes.byref(vbeam._cparams), cur.size, _ptr(cur), _ptr(dd),
                                     _ptr(out), sink.ref)
     _finish(vbeam, sink, status)
     return _result(out, shape)
@@ -193,7 +213,7 @@ def profile(vbeam: VBeam, current: float) -> tuple[np.ndarray, np.ndarray]:
     cur = float(_as_array("current", current))
     T = np.empty(int(vbeam.n_elements) + 1)
     sink = MessageSink()
-    status = _lib().ta_steady_profile(ctypes.byref(vbeam._c()), cur, _ptr(T), sink.ref)
+    status = _lib().ta_steady_profile(ctypes.byref(vbeam._cparams), cur, _ptr(T), sink.ref)
     _finish(vbeam, sink, status)
     return vbeam.x, T
 
@@ -207,7 +227,7 @@ def evaluate(vbeam: VBeam, T, current: float, d: float = 0.0) -> Result:
                          f"got shape {T.shape}")
     out = np.empty((1, NOUT))
     sink = MessageSink()
-    status = _lib().ta_evaluate(ctypes.byref(vbeam._c()), _ptr(T),
+    status = _lib().ta_evaluate(ctypes.byref(vbeam._cparams), _ptr(T),
                                 float(_as_array("current", current)), float(_as_array("d", d)),
                                 _ptr(out), sink.ref)
     _finish(vbeam, sink, status)
@@ -222,7 +242,7 @@ def current_for_temperature(vbeam: VBeam, T_max: float = 600.0) -> float:
         raise ValueError(f"T_max = {target} K must be above T_ambient = {vbeam.T_ambient} K")
     out = ctypes.c_double()
     sink = MessageSink()
-    status = _lib().ta_current_for_temperature(ctypes.byref(vbeam._c()), target,
+    status = _lib().ta_current_for_temperature(ctypes.byref(vbeam._cparams), target,
                                                ctypes.byref(out), sink.ref)
     _finish(vbeam, sink, status)
     return out.value
@@ -253,7 +273,7 @@ def transient(vbeam: VBeam, t, current, d=0.0, T0=None) -> Transient:
             raise ValueError(f"T0 must have n_elements + 1 = {nn} values, got shape {T.shape}")
     out = np.empty((t.size, NOUT))
     sink = MessageSink()
-    status = _lib().ta_simulate(ctypes.byref(vbeam._c()), _ptr(T), t.size, _ptr(t), _ptr(cur),
+    status = _lib().ta_simulate(ctypes.byref(vbeam._cparams), _ptr(T), t.size, _ptr(t), _ptr(cur),
                                 _ptr(dd), _ptr(out), sink.ref)
     _finish(vbeam, sink, status)
     cols = {name: out[:, j] for j, name in enumerate(OUTPUTS)}
@@ -336,7 +356,7 @@ def bench_step(vbeam: VBeam, current: float, h: float, n_steps: int = 20000) -> 
     square-wave current (current for 25 steps, 0 for 25)."""
     _check_vbeam(vbeam)
     sec = ctypes.c_double()
-    status = _lib().ta_bench_step(ctypes.byref(vbeam._c()), float(current), float(h),
+    status = _lib().ta_bench_step(ctypes.byref(vbeam._cparams), float(current), float(h),
                                   int(n_steps), ctypes.byref(sec))
     if status >= 2:
         raise ValueError(f"bench step failed with status {status}")

@@ -8,14 +8,16 @@ import numpy as np
 import pytest
 from fmpy.validation import validate_fmu
 
-from ligafab.fmus import package
+from ligafab.fmus import codegen, package
+from ligafab.fmus.build import MODELS
 from ligafab.fmus import thermal as th
 
 
 @pytest.fixture(scope="module", params=[2, 3])
 def fmu(request, tmp_path_factory):
     path = tmp_path_factory.mktemp(f"fmi{request.param}") / "ThermalActuator.fmu"
-    package.build_fmu("ThermalActuator", path, request.param)
+    spec = codegen.load_spec(MODELS / "thermal_actuator")  # this model only
+    package.build_fmu(spec, path, request.param)
     return str(path)
 
 
