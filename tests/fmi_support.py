@@ -139,7 +139,8 @@ def fmi2_slave(folder: str, log: Log, guid: str | None = None):
                       modelIdentifier=spec.model, instanceName="test")
 
     def on_log(_env, _name, status, category, message):
-        log.records.append((status, category.decode(), message.decode()))
+        # FMI 2.0: the message is a printf format (no arguments here): "%%" is a literal '%'
+        log.records.append((status, category.decode(), message.decode().replace("%%", "%")))
 
     cb = fmi2CallbackFunctions()
     cb.logger = fmi2CallbackLoggerTYPE(on_log)
