@@ -378,17 +378,26 @@ typedef struct {
     double v_lo, v_hi;          /* d sin(theta2_min), d sin(theta2_max) */
     double st1_lo, st1_hi;      /* sin(theta1_min), sin(theta1_max) */
     double w_off_lo, w_off_hi;  /* P0 - b - f - s_max, P0 - b - f - s_min */
+    double box[6];              /* tight_box(): a superset of the inside points */
 } ws_test;
 
 static inline int ws_inside(const ws_test *w, double X, double Y, double Z)
 {
     const double h = Z - w->a;
+    double v[3];
     int i;
+    /* cheap rejections first: the box the limits prove contains the workspace, then the
+     * theta2 = asin(v/d) limits of all three limbs (linear in X, Y) */
+    if (X < w->box[0] || X > w->box[1] || Y < w->box[2] || Y > w->box[3] || Z < w->box[4]
+        || Z > w->box[5])
+        return 0;
     for (i = 0; i < 3; i++) {
-        const double v = X * w->s[i] - Y * w->c[i];
+        v[i] = X * w->s[i] - Y * w->c[i];
+        if (v[i] < w->v_lo || v[i] > w->v_hi) return 0;
+    }
+    for (i = 0; i < 3; i++) {
         double u, R, W2, lo, hi;
-        if (v < w->v_lo || v > w->v_hi) return 0;               /* theta2 = asin(v/d) */
-        R = w->ce + sqrt(w->d2 - v * v);
+        R = w->ce + sqrt(w->d2 - v[i] * v[i]);
         if (h < R * w->st1_lo || h > R * w->st1_hi) return 0;   /* theta1 = asin(h/R) */
         /* slider: s = P0 - (b + f + u + W) in [s_min, s_max]  <=>  lo <= W <= hi, W = sqrt(W2) */
         u = X * w->c[i] + Y * w->s[i];
@@ -475,6 +484,7 @@ lf_status mp_workspace(const mp_mech *mech, const mp_limits *lim, uint64_t n, ui
     w.st1_hi = sin(lim->theta1_max);
     w.w_off_lo = g.P0 - g.b - g.f - lim->s_max;
     w.w_off_hi = g.P0 - g.b - g.f - lim->s_min;
+    tight_box(&g, lim, w.box);
 
     dx = box[1] - box[0]; dy = box[3] - box[2]; dz = box[5] - box[4];
     if (dx > 0 && dy > 0 && dz > 0) {
