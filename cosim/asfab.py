@@ -273,14 +273,24 @@ def as_fabricated(design: Any, plan: Any = None, geometry: Mapping | None = None
     # --- LinearMotor (ch. 3.4, 5.2.1) --------------------------------------------------------
     LM = "LinearMotor"
     theta, src = _geom(geometry, "tooth_angle", get(design, "motor.tooth_angle"))
-    out.set(LM, "tooth_angle", theta, "rad", src, "wedge angle theta")
+    out.set(LM, "theta", theta, "rad", src, "wedge (tooth) angle")
     travel, src = _geom(geometry, "tooth_travel", get(design, "motor.tooth_travel"))
-    out.set(LM, "tooth_travel", travel, "m", src, "slider advance per tooth")
+    out.set(LM, "tooth", travel, "m", src, "slider advance per tooth")
     out.set(LM, "mu", float(get(design, "motor.friction")), "1", "design", "tooth friction (eq 3.25)")
-    out.set(LM, "engagement_gap", float(get(design, "motor.engagement_gap")), "m", "design",
+    out.set(LM, "gap", float(get(design, "motor.engagement_gap")), "m", "design",
             "impactor-to-tooth clearance at rest")
-    out.set(LM, "travel", float(get(design, "motor.travel")), "m", "design", "slider travel")
-    out.set(LM, "slider_length", float(get(design, "motor.slider_length")), "m", "design")
+    # sets 1 and 3 seated half a tooth from sets 2 and 4 (figs 5.3-5.4)
+    for k, ph in ((1, 0.5), (2, 0.0), (3, 0.5), (4, 0.0)):
+        out.set(LM, f"phase_{k}", ph * travel, "m", f"derived: {ph:g} tooth (figs 5.3-5.4)")
+    out.set(LM, "mass", float(get(design, "mechanism.m_s")), "kg", "design", "slider mass m_s")
+    # elastic stiffness of one side's V-beams, eq 3.14 linearised: n 64 E I K_Theta / (gamma L^3)
+    # with the in-plane second moment I = h w^3 / 12 of the as-fabricated beam
+    E_ni = float(get(design, "mechanism.E"))
+    K_th = float(get(design, "mechanism.K_theta"))
+    gam = float(get(design, "mechanism.gamma"))
+    I_beam = h * w ** 3 / 12.0
+    k_beam = int(round(n_pairs)) * 64.0 * E_ni * I_beam * K_th / (gam * L ** 3)
+    out.set(LM, "k_beam", k_beam, "N/m", "derived: eq 3.14 linearised, I = h w^3/12 as fabricated")
 
     # --- Manipulator (table 3.2, eqs 3.37-3.41) ----------------------------------------------
     MP = "Manipulator"
@@ -340,10 +350,9 @@ def as_fabricated(design: Any, plan: Any = None, geometry: Mapping | None = None
     DR = "Drive"
     out.set(DR, "I_drive", float(get(design, "actuator.drive_current")), "A", "design",
             "actuation current amplitude")
-    out.set(DR, "tooth_travel", out.parameters[LM]["tooth_travel"], "m",
-            out.source_of(LM, "tooth_travel"))
-    out.set(DR, "tooth_angle", out.parameters[LM]["tooth_angle"], "rad",
-            out.source_of(LM, "tooth_angle"))
+    out.set(DR, "tooth", out.parameters[LM]["tooth"], "m", out.source_of(LM, "tooth"))
+    out.set(DR, "theta", out.parameters[LM]["theta"], "rad", out.source_of(LM, "theta"))
+    out.set(DR, "gap", out.parameters[LM]["gap"], "m", "design")
     for key in ("L1", "L2", "L3", "Lg", "Lh", "a", "b", "c", "d", "e", "f", "gamma"):
         out.set(DR, key, out.parameters[MP][key], "m" if key != "gamma" else "1",
                 out.source_of(MP, key))

@@ -10,15 +10,16 @@ Connections, per limb i and set k:
     Drive.<current i,k>   -> TA_i_k.I
     TA_i_k.d_free         -> LM_i.d_free_k        TA_i_k.F_blocked -> LM_i.F_blocked_k
     LM_i.d_k              -> TA_i_k.d             (the yoke displacement the motor imposes)
-    LM_i.x                -> Manipulator.P_i      P_i = P_start_i + sign * x (LinearTransformation)
+    LM_i.x                -> Manipulator.P_i      P_i = P0 - x (LinearTransformation -1, P0)
     Manipulator.F_i       -> LM_i.F_load          (F_load = sign * F_i)
 
 Sign convention (eq 3.32, NOTES.md section 2): P_i is the distance from the manipulator centre
 to the slider end; the slider moving toward the platform (inward, s = P0 - P grows) lowers P_i.
-The linear motor's x counts forward travel from its start: forward = inward, so
-P_i = P_i(t0) - x, factor -1 and offset the slider position of the first waypoint from the
-inverse kinematics (eqs 3.34-3.41). The mechanism's F_i is the push the slider must give toward
-the platform, i.e. along +x: it enters the motor as the load F_load = F_i opposing forward motion.
+The linear motor's x is that inward displacement s (forward = toward the mechanism; it starts at
+x0 = P0 - P_i(t0) from the inverse kinematics of the first waypoint), so P_i = P0 - x:
+LinearTransformation factor -1, offset P0 = L1 + L2 + L3 + 2 Lg + Lh. The mechanism's F_i is the
+push the slider must give toward the platform, i.e. along +x: it enters the motor as the load
+F_load = F_i (positive opposes forward motion), no transformation.
 """
 from __future__ import annotations
 
@@ -111,10 +112,9 @@ def _connectors(md) -> list[Connector]:
 
 
 def build_system(name: str, mds: dict[str, Any], params: dict[str, dict[str, Any]],
-                 P_start: tuple[float, float, float], stop_time: float, step_size: float,
-                 x_sign: float = -1.0) -> tuple[System, Ports]:
+                 P0: float, stop_time: float, step_size: float) -> tuple[System, Ports]:
     """The SSP system of one design. `params` are the as-fabricated values per model (only the
-    model's declared parameters are bound); `P_start` the slider positions P_i at t0."""
+    model's declared parameters are bound); `P0` the flat-pose slider position (limb length)."""
     ports = resolve_ports(mds)
     declared = {m: {v.name: v for v in md.modelVariables if v.causality == "parameter"}
                 for m, md in mds.items()}
@@ -157,7 +157,7 @@ def build_system(name: str, mds: dict[str, Any], params: dict[str, dict[str, Any
             C.append(Connection(ta, "F_blocked", lm_name(i), ports.lm_F_blocked[k]))
             C.append(Connection(lm_name(i), ports.lm_d[k], ta, "d"))
         C.append(Connection(lm_name(i), ports.lm_x, "Manipulator", ports.mp_P[i],
-                            factor=float(x_sign), offset=float(P_start[i - 1])))
+                            factor=-1.0, offset=float(P0)))
         C.append(Connection("Manipulator", ports.mp_F[i], lm_name(i), ports.lm_F_load))
     return system, ports
 

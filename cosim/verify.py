@@ -121,26 +121,44 @@ class Stage:
 
 
 def _masks(stage: Stage, workdir: Path) -> None:
-    """Write the masks and read the drawn geometry back (if ligafab.layout provides it)."""
+    """Write the masks (ligafab.layout) and read the as-drawn geometry back when the layout
+    offers a read-back (`measure`); the manifest's open areas feed the plating plan."""
     try:
         from ligafab.layout import masks as masks_mod
     except ModuleNotFoundError as exc:
-        if not exc.name.startswith("ligafab.layout"):
+        if not (exc.name or "").startswith("ligafab.layout"):
             raise
         stage.masks_note = "mask layout not available: geometry and open areas from the design"
         stage.notes.append(stage.masks_note)
         return
+    from ligafab.process.manifest import load_manifest
+
     out = workdir / "masks"
-    result = masks_mod.write_masks(stage.design, out)
-    stage.manifest = getattr(result, "manifest", result)
-    measure = getattr(masks_mod, "measure", None)
-    if measure is not None:
-        stage.geometry = dict(measure(out))
-    preview = out / "die.png"
-    if preview.exists():
-        stage.die_preview = preview.read_bytes()
-    elif (out / "die.svg").exists():
-        stage.die_preview = (out / "die.svg").read_text(encoding="utf-8")
+    manifest = masks_mod.write_mask_set(stage.design, out, run_drc=False)
+    stage.manifest = load_manifest(out / "manifest.json")
+    previews = manifest.get("previews", {})
+    if previews.get("png") and (out / previews["png"]).exists():
+        stage.die_preview = (out / previews["png"]).read_bytes()
+    elif previews.get("svg") and (out / previews["svg"]).exists():
+        stage.die_preview = (out / previews["svg"]).read_text(encoding="utf-8")
+    measure = None
+    for modname in ("ligafab.layout.measure", "ligafab.layout.masks", "ligafab.layout.writer"):
+        try:
+            mod = __import__(modname, fromlist=["measure"])
+        except ModuleNotFoundError:
+            continue
+        measure = getattr(mod, "measure", None)
+        if measure is not None:
+            break
+    if measure is None:
+        stage.masks_note = ("masks written (open areas from the manifest); no geometry read-back "
+                            "available: drawn dimensions taken from the design")
+        stage.notes.append(stage.masks_note)
+        return
+    combined = out / manifest["combined"]["file"]
+    geo = measure(combined)
+    stage.geometry = {k: float(v) for k, v in dict(geo).items() if isinstance(v, (int, float))}
+    stage.masks_note = "masks written and read back"
 
 
 def _plan(stage: Stage) -> None:
@@ -394,14 +412,31 @@ def _swap_in(work: Path, out: Path) -> None:
         os.replace(work, out)
 
 
-def _run_in(stage: Stage, work: Path, step, progress, fmu_overrides, ecos, log, t_start) -> dict:
+@dataclass
+class Prepared:
+    """A design turned into a runnable system.ssp (and what the targets need besides)."""
+    stage: Stage
+    ssp_path: Path
+    ports: Any
+    fmu_paths: dict
+    mech: Any
+    limits: Any
+    static: dict
+    step: float
+    stop: float
+    stop_path: float
+    system: Any
+
+
+def prepare(stage: Stage, work: Path, step: float | None = None,
+            fmu_overrides: dict | None = None) -> Prepared:
+    """Masks, plan, as-fabricated parameters, FMUs and system.ssp in `work`."""
     from fmpy import read_model_description
 
-    from . import report as R
-    from .master import Master
     from .ssp import write_ssp
 
     design = stage.design
+    fmu_overrides = fmu_overrides or {}
     tic = time.perf_counter()
     _masks(stage, work)
     stage.timings["masks"] = time.perf_counter() - tic
@@ -413,19 +448,14 @@ def _run_in(stage: Stage, work: Path, step, progress, fmu_overrides, ecos, log, 
     mech = mechanism_of(af.parameters["Manipulator"])
     limits = limits_of(af.parameters["Manipulator"])
     P_start = slider_start(design, mech)
-    motor_params = motor_parameters(design, af, mech, limits, P_start)
-    for comp_params in motor_params.values():
-        for k, (v, unit, src, note) in comp_params.items():
-            pass
-    lm1 = motor_params[lm_name(1)]
-    for k, (v, unit, src, note) in lm1.items():
-        af.set("LinearMotor", k, v, unit, src, note)
-    drive_params(design, af, P_start)
+    static = static_actuator(design, af)
+    motor_params = motor_parameters(design, af, mech, limits, P_start, static)
+    for k, (v, unit, src, note) in motor_params[lm_name(1)].items():
+        af.set("LinearMotor", k, v, unit, src, note + (" (limb 1; per limb in the .ssv)" if k == "x0" else ""))
+    drive_params(design, af, P_start, mech)
     af = af.restrict(declared)
     stage.af = af
-    static = static_actuator(design, af)
 
-    # --- FMUs
     tic = time.perf_counter()
     fmu_paths = {}
     for model in MODELS:
@@ -438,19 +468,28 @@ def _run_in(stage: Stage, work: Path, step, progress, fmu_overrides, ecos, log, 
     h = float(step or DEFAULT_STEP)
     stop_path = float(sum(design.trajectory.durations))
     stop = stop_path + SETTLE_TIME
-    system, ports = build_system(design.name, mds, af.parameters, tuple(P_start), stop, h,
-                                 x_sign=-1.0)
+    system, ports = build_system(design.name, mds, af.parameters, mech.P0, stop, h)
+    lm_vars = {vv.name for vv in mds["LinearMotor"].modelVariables if vv.causality == "parameter"}
     for i in LIMBS:
         comp = system.component(lm_name(i))
         for k, (v, unit, src, note) in motor_params[lm_name(i)].items():
-            if k in comp.parameters or k in {vv.name for vv in mds["LinearMotor"].modelVariables}:
+            if k in lm_vars:
                 comp.parameters[k] = v
-    for c in system.connections:
-        if c.end_element == "Manipulator" and c.factor != 1.0:
-            i = int(c.end_connector.lstrip("P_"))
-            c.offset = float(P_start[i - 1]) + float(motor_params[lm_name(i)].get("x0", (0.0,))[0])
     ssp_path = work / "system.ssp"
     write_ssp(ssp_path, system, {MODEL_FILES[m]: fmu_paths[m] for m in MODELS})
+    return Prepared(stage, ssp_path, ports, fmu_paths, mech, limits, static, h, stop, stop_path, system)
+
+
+def _run_in(stage: Stage, work: Path, step, progress, fmu_overrides, ecos, log, t_start) -> dict:
+    from . import report as R
+    from .master import Master
+
+    design = stage.design
+    prep = prepare(stage, work, step, fmu_overrides)
+    ssp_path, ports, fmu_paths = prep.ssp_path, prep.ports, prep.fmu_paths
+    mech, limits, static, h, stop, stop_path = (prep.mech, prep.limits, prep.static, prep.step,
+                                               prep.stop, prep.stop_path)
+    system, af = prep.system, stage.af
 
     # --- co-simulation
     tic = time.perf_counter()
@@ -545,24 +584,33 @@ def provenance(stage: Stage, fmu_paths: dict, ssp_path: Path, work: Path) -> dic
 
 # --------------------------------------------------------------- motor and drive parameters
 
-def motor_parameters(design, af, mech, limits, P_start) -> dict[str, dict[str, tuple]]:
-    """LinearMotor parameters per limb: {LM_i: {name: (value, unit, source, note)}}."""
+def motor_parameters(design, af, mech, limits, P_start, static: dict) -> dict[str, dict[str, tuple]]:
+    """LinearMotor parameters per limb: {LM_i: {name: (value, unit, source, note)}}.
+
+    The motor's x is the manipulator's inward slider displacement s = P0 - P (eq 3.32, NOTES.md
+    section 2): it starts at s(t0) from the inverse kinematics of the first waypoint, and its
+    travel stops are the mechanism's slider limits."""
     out = {}
-    lm = af.parameters["LinearMotor"]
+    k_thermal = None
+    if static.get("d_free") and static.get("F_blocked") and static["d_free"] > 1e-9:
+        k_thermal = static["F_blocked"] / static["d_free"]
     for i in LIMBS:
-        s0 = mech.P0 - float(P_start[i - 1])        # inward displacement at the start
+        s0 = mech.P0 - float(P_start[i - 1])
         vals = {
-            "x0": (0.0, "m", "derived", "slider travel counted from the first waypoint"),
-            "x_min": (max(limits.s_min - s0, -float(design.motor.travel)), "m",
-                      "derived: slider limit s_min - s(t0)", "backward stop"),
-            "x_max": (min(limits.s_max - s0, float(design.motor.travel)), "m",
-                      "derived: slider limit s_max - s(t0)", "forward stop"),
+            "x0": (s0, "m", "derived: P0 - P_i at the first waypoint (IK, eqs 3.34-3.41)",
+                   "inward slider displacement at t0"),
+            "x_min": (float(limits.s_min), "m", "design: mechanism.limits.slider.min", "rear stop"),
+            "x_max": (float(limits.s_max), "m", "design: mechanism.limits.slider.max", "front stop"),
         }
+        if k_thermal is not None:
+            vals["k_thermal"] = (k_thermal, "N/m", "derived: F_blocked / d_free at the drive current",
+                                 "actuator stiffness when unpowered")
         out[lm_name(i)] = vals
     return out
 
 
-def drive_params(design, af, P_start) -> None:
+def drive_params(design, af, P_start, mech) -> None:
     """Drive parameters not already in the as-fabricated table (slider start positions)."""
     for i in LIMBS:
-        af.set("Drive", f"P_start_{i}", float(P_start[i - 1]), "m", "derived: IK of the first waypoint")
+        af.set("Drive", f"x0_{i}", float(mech.P0 - P_start[i - 1]), "m",
+               "derived: P0 - P_i at the first waypoint (IK)")

@@ -1,0 +1,98 @@
+"""Benchmark: the default verification system with ligafab's master against Ecos, same SSP.
+
+    python bench/cosim.py [DESIGN] [--repeat N] [--step H]
+
+Both importers load the same system.ssp (17 FMUs, 93 connections), apply its .ssv parameter set,
+run the whole trajectory with the same fixed step and record the same signals: every Real
+output (ligafab: in memory; Ecos: its CSV writer). Wall time covers load + initialize + run (best
+of N). Printed: both times, the ratio ligafab / Ecos (target <= 1.0), and the ratio against Ecos
+running without any recording (the floor of Ecos's own cost).
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+
+def _best(fn, repeat):
+    best = None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        dt = time.perf_counter() - t0
+        best = dt if best is None else min(best, dt)
+    return best
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("design", nargs="?")
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--step", type=float, default=None)
+    args = ap.parse_args(argv)
+
+    from ligafab.cosim import verify
+    from ligafab.cosim.ecos import run_ecos
+    from ligafab.cosim.master import Master
+    from ligafab.process import recipes
+
+    path = Path(args.design) if args.design else recipes.default_design_path()
+    stage = verify.Stage(design=recipes.load_design(path), design_path=path)
+    with tempfile.TemporaryDirectory(prefix="ligafab-bench-") as tmp:
+        prep = verify.prepare(stage, Path(tmp), step=args.step)
+        record = None
+
+        def ours():
+            nonlocal record
+            with Master(prep.ssp_path, init_sweeps=0) as m:
+                res = m.run()
+            record = res.names
+            return res
+
+        res = ours()
+        reals = [n for n in res.names if n in _real_outputs(prep)]
+        t_ours = _best(ours, args.repeat)
+        t_ecos = _best(lambda: run_ecos(prep.ssp_path, reals), args.repeat)
+        t_ecos_bare = _best(lambda: _ecos_bare(prep.ssp_path, prep.step, prep.stop), args.repeat)
+        steps = res.steps
+        n_comp = len(prep.system.components)
+        print(f"system: {n_comp} FMUs, {len(prep.system.connections)} connections, "
+              f"{steps} steps of {prep.step:g} s, {len(reals)} recorded signals")
+        print(f"ligafab master (FMPy, Gauss-Seidel): {t_ours:.3f} s "
+              f"({t_ours / steps * 1e6:.1f} us per coupled step)")
+        print(f"Ecos (same SSP, CSV of the same signals): {t_ecos:.3f} s")
+        print(f"Ecos (same SSP, no recording): {t_ecos_bare:.3f} s")
+        print(f"ratio ligafab / Ecos: {t_ours / t_ecos:.3f} (target <= 1.0); "
+              f"against Ecos without recording: {t_ours / t_ecos_bare:.3f}")
+    return 0
+
+
+def _real_outputs(prep) -> set:
+    from fmpy import read_model_description
+    out = set()
+    mds = {m: read_model_description(str(p)) for m, p in prep.fmu_paths.items()}
+    for comp in prep.system.components:
+        md = mds[Path(comp.source).stem]
+        out |= {f"{comp.name}.{v.name}" for v in md.modelVariables
+                if v.causality == "output" and v.type == "Real"}
+    return out
+
+
+def _ecos_bare(ssp, step, stop):
+    from ecospy import EcosLib, EcosSimulation
+    from ligafab.cosim.ssp import PARAMETER_SET
+    EcosLib.set_log_level("err")
+    sim = EcosSimulation(step, ssp_path=str(ssp))
+    try:
+        sim.init(0.0, PARAMETER_SET)
+        sim.step(int(round(stop / step)))
+        sim.terminate()
+    finally:
+        sim.free()
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,106 @@
+# The ch. 4.3 design example on the four-layer stack (dissertation ch. 4.3, table 3.2, ch. 3.6.2).
+# The V-beam is sized as ch. 4.3 sizes it: L = 3300 um, w = 10 um, beta = 3 deg, one pair, 0.485 A,
+# for a 40 um thick beam over the 2 um SiO2 gap (600 K peak, 70 um free displacement). On the
+# four-layer stack the actuators are drawn in L2, which plates 20 um, and the air gap under them is
+# the 10 um L1 layer beneath: half as thick and five times the gap the sizing assumed.
+# `ligafab verify` must fail this design, on the beam temperature first.
+kind: design
+name: thesis-4.3
+process: uv-liga-4layer
+title: ch. 4.3 V-beam (sized for 40 um nickel, 2 um gap) on the four-layer stack
+source: dissertation ch. 3.1, table 3.2, ch. 3.6.2, ch. 4.3
+
+die:
+  size: 52 mm          # three motors with four 3 mm actuator sets in a row and 4.1 mm travel (layout; was 24 mm)
+  dicing_lane: 100 um
+  label: ligafab micromanipulator
+
+# One actuator set: n_pairs V-beams sharing two anchors (ch. 3.1.1, fig 3.3), drawn in layer L2.
+actuator:
+  layer: L2                   # plates 20 um (uv-liga-4layer), not the 40 um of the sizing
+  beam_length: 3300 um        # ch. 4.3: 70 um free displacement at 600 K for 40 um x 10 um
+  beam_width: 10 um
+  beta: 3 deg
+  n_pairs: 1                  # ch. 4.3: 13.82 mN at 35 um covers the 2.05 mN needed
+  pair_pitch: 60 um
+  anchor: {length: 200 um, width: 150 um}
+  yoke: {width: 40 um}
+  impactor: {length: 150 um, width: 60 um}
+  stop_gap: 15 um
+  bond_pad: {size: 150 um}
+  drive_current: 0.485 A      # ch. 4.3 operating current (0.25 W)
+
+# Saw-toothed linear motor (ch. 3.1.2, 3.4, 5.2.1).
+motor:
+  tooth_profile: right-triangle     # or isosceles-trapezoid (8.2 mm travel)
+  tooth_angle: 30 deg               # wedge angle theta
+  tooth_travel: 20 um               # slider advance per tooth; actuator deflection = travel / tan(theta)
+  tip_flat: 12 um                   # tip and root flat so tips and roots respect the minimum width (10 um rule + margin)
+  travel: 4.1 mm
+  friction: 0.53                    # mu between the contact teeth (ch. 4.3, [81])
+  slider_width: 120 um
+  slider_length: 17.9 mm            # four 3 mm actuator sets in a row + 4.1 mm travel (layout; was 5.5 mm)
+  dimple: {size: 20 um, pitch: 400 um}
+  support_beam: {length: 800 um, width: 12 um, folds: 2}   # 12 um: clears the 10 um rule after rotation
+  cap: {length: 600 um, width: 200 um, anchor: 150 um}
+  engagement_gap: 10.5 um           # impactor-to-tooth clearance at rest (>= the 10 um min space of L2)
+  pads: 6
+
+# Pseudo-rigid-body mechanism (table 3.2; PRRRR limbs at phi = 90/210/330 deg).
+mechanism:
+  L1: 425 um
+  L2: 1500 um
+  L3: 425 um
+  Lg: 115 um
+  Lh: 505.5 um
+  a: 30 um
+  b: 63.75 um
+  c: 588.75 um
+  d: 1275 um
+  e: 588.75 um
+  f: 569.25 um
+  t_p: 30 um
+  gamma: 0.85
+  K_theta: 2.65
+  E: 195 GPa
+  I: 2500 um^4
+  m_p: 0.10776 mg
+  m_c: 0.029783 mg
+  m_s: 0.18001 mg
+  g: 9.8 m/s^2
+  phi: [90 deg, 210 deg, 330 deg]
+  limits:
+    slider: {min: -1000 um, max: 1000 um}
+    out_of_plane: {min: 0 deg, max: 60 deg}
+    in_plane: {min: -60 deg, max: 60 deg}
+  joints:
+    out_of_plane: {layer: L3, width: 240 um}     # thin flat beam: I = w t^3 / 12 = 2500 um^4 at 5 um
+    in_plane: {layer: L2, width: 11.4 um, count: 2, spacing: 60 um}
+  platform: {layer: L4, size: 200 um, needle: 40 um}
+
+# Required platform trajectory (ch. 3.6.2): straight segments, trapezoidal velocity.
+trajectory:
+  waypoints: [[0 um, 0 um, 200 um], [0 um, 0 um, 500 um], [100 um, 100 um, 500 um], [100 um, 100 um, 200 um]]
+  durations: [3 s, 1.8 s, 3 s]
+  acceleration: 300 um/s^2
+
+supply:
+  voltage_max: 20 V
+  current_max: 2 A
+  power_max: 6 W
+
+targets:
+  tracking_error: 2 um
+  force_margin: 1.2                 # available over required slider force along the path
+  beam_temperature: 600 K
+  power_total: 6 W
+  power_per_motor: 2 W
+  workspace_pi: 0.001
+  reachable_points: [[0 um, 0 um, 200 um], [0 um, 0 um, 500 um], [100 um, 100 um, 500 um], [100 um, 100 um, 200 um]]
+
+# Until the mask layout lands, a design may state each mask's open area (clear area on the wafer).
+open_areas:
+  L1: 0.60 cm^2
+  L2: 1.80 cm^2
+  L3: 0.12 cm^2
+  L4: 0.35 cm^2
