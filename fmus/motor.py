@@ -1,0 +1,231 @@
+"""Python face of the LinearMotor model: the saw-toothed electrothermal linear motor (dissertation
+ch. 2.1.3, 3.4, 5.2.1), over the same compiled C core as the FMU
+(`fmus/c/models/linear_motor/core.c`, functions `lm_*`).
+
+SI units throughout. Conventions (see core.h):
+
+- Sets 1 and 2 push the slider forward (+x), sets 3 and 4 carry opposing teeth. A set is the pair
+  of actuators on both sides of the slider; its characteristic `(d_free, F_blocked)` is one side's
+  (the ThermalActuator outputs) and the slider receives both sides (the 2 of eq 3.25).
+- The tooth pitch is the tooth travel `t`; a yoke advance `dd` on a flank moves the slider by
+  `dd * tan(theta)` (20 um at 30 deg needs 34.64 um of deflection).
+- One side's force at yoke displacement d: `F_blocked (1 - d/d_free) - k_beam d` (eqs 3.13-3.15).
+- Eq 3.25 with mu independent of theta (NOTES.md): `F_s = 2 F_n (cos - mu sin)/(sin + mu cos)`.
+"""
+from __future__ import annotations
+
+import ctypes
+import math
+from dataclasses import dataclass, field
+from functools import lru_cache
+from typing import NamedTuple
+
+import numpy as np
+
+from ligafab.fmus import build
+from ligafab.fmus._native import LF_DISCARD, MessageSink
+
+UM = 1e-6
+NSETS = 4
+
+_DBL_P = ctypes.POINTER(ctypes.c_double)
+
+# output columns of lm_simulate (core.h, LM_OUT_*)
+_OUT_X, _OUT_V, _OUT_D, _OUT_F, _OUT_ENG = 0, 1, 2, 6, 10
+_OUT_F_AVAIL, _OUT_STALL, _NOUT = 14, 15, 16
+
+
+class _CParams(ctypes.Structure):
+    _fields_ = [("theta", ctypes.c_double), ("mu", ctypes.c_double), ("tooth", ctypes.c_double),
+                ("gap", ctypes.c_double), ("phase", ctypes.c_double * NSETS),
+                ("x0", ctypes.c_double), ("x_min", ctypes.c_double), ("x_max", ctypes.c_double),
+                ("mass", ctypes.c_double), ("k_thermal", ctypes.c_double),
+                ("k_beam", ctypes.c_double)]
+
+
+@dataclass(frozen=True)
+class MotorParams:
+    """LinearMotor parameters (defaults: the ch. 4.3 design, 20 um teeth at 30 deg, mu 0.53)."""
+    theta: float = math.radians(30)     # tooth angle between flank and yoke axis (rad)
+    mu: float = 0.53                    # flank friction coefficient
+    tooth: float = 20 * UM              # tooth travel = pitch (m)
+    gap: float = 0.0                    # engagement gap (m)
+    phase: tuple = (10 * UM, 0.0, 10 * UM, 0.0)  # set k seated at x0 + phase_k (mod tooth)
+    x0: float = 0.0                     # initial slider position (m)
+    x_min: float = 0.0                  # rear stop (m)
+    x_max: float = 4.1e-3               # front stop (m)
+    mass: float = 0.18001e-6            # slider mass (kg), table 3.2 m_s
+    k_thermal: float = 390.0            # F_blocked/d_free used when d_free < 1 nm (N/m)
+    k_beam: float = 3.6446              # eq 3.14 linearised elastic stiffness of one side (N/m)
+
+    def _c(self) -> _CParams:
+        if len(self.phase) != NSETS:
+            raise ValueError(f"phase: expected {NSETS} values, got {len(self.phase)}")
+        p = _CParams()
+        for name in ("theta", "mu", "tooth", "gap", "x0", "x_min", "x_max", "mass", "k_thermal",
+                     "k_beam"):
+            value = getattr(self, name)
+            if not isinstance(value, (int, float)):
+                raise ValueError(f"{name} = {value!r}: must be a number")
+            setattr(p, name, float(value))
+        for k, value in enumerate(self.phase):
+            p.phase[k] = float(value)
+        return p
+
+
+class MotorRun(NamedTuple):
+    """Result of `simulate`: arrays over the time samples."""
+    t: np.ndarray
+    x: np.ndarray          # slider position (m)
+    v: np.ndarray          # slider velocity over the last step (m/s)
+    d: np.ndarray          # (n, 4) yoke displacements (m)
+    F_set: np.ndarray      # (n, 4) contact force of one side along the yoke (N)
+    engaged: np.ndarray    # (n, 4) bool
+    F_avail: np.ndarray    # driving force available against the load (N)
+    stall: np.ndarray      # bool
+
+
+@lru_cache(maxsize=1)
+def _lib() -> ctypes.CDLL:
+    lib = build.library()
+    lib.lm_wedge_ratios.restype = ctypes.c_int
+    lib.lm_wedge_ratios.argtypes = [ctypes.c_double, ctypes.c_double, _DBL_P, _DBL_P,
+                                    ctypes.c_void_p]
+    for name in ("lm_wedge_slider_force", "lm_wedge_actuator_force"):
+        fn = getattr(lib, name)
+        fn.restype = ctypes.c_int
+        fn.argtypes = [ctypes.c_size_t, _DBL_P, ctypes.c_double, ctypes.c_double, _DBL_P,
+                       ctypes.c_void_p]
+    lib.lm_check.restype = ctypes.c_int
+    lib.lm_check.argtypes = [ctypes.POINTER(_CParams), ctypes.c_void_p]
+    lib.lm_simulate.restype = ctypes.c_int
+    lib.lm_simulate.argtypes = [ctypes.POINTER(_CParams), ctypes.c_size_t, _DBL_P, _DBL_P, _DBL_P,
+                                ctypes.c_void_p]
+    lib.lm_deflection_for_travel.restype = ctypes.c_double
+    lib.lm_deflection_for_travel.argtypes = [ctypes.c_double, ctypes.c_double]
+    return lib
+
+
+def _ptr(a: np.ndarray):
+    return a.ctypes.data_as(_DBL_P)
+
+
+def _call(name: str, *args) -> None:
+    sink = MessageSink()
+    status = getattr(_lib(), name)(*args, sink.ref)
+    sink.raise_or_warn(status, stacklevel=4)
+
+
+def _array(name: str, value) -> np.ndarray:
+    a = np.array(value, dtype=float)
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name}: must be finite")
+    return a
+
+
+def _angle(name: str, theta) -> float:
+    if not isinstance(theta, (int, float)) or not math.isfinite(theta) or not 0 < theta < math.pi / 2:
+        raise ValueError(f"{name} = {theta!r}: must be an angle in (0, pi/2) rad")
+    return float(theta)
+
+
+def _friction(mu) -> float:
+    if not isinstance(mu, (int, float)) or not math.isfinite(mu) or mu < 0:
+        raise ValueError(f"mu = {mu!r}: must be finite and >= 0")
+    return float(mu)
+
+
+def wedge_ratios(theta: float, mu: float) -> tuple[float, float]:
+    """(r_f, r_b): slider force per unit yoke force of one side when driving (eq 3.25) and when
+    back-driven (inf when self-locking)."""
+    theta, mu = _angle("theta", theta), _friction(mu)
+    r_f, r_b = ctypes.c_double(), ctypes.c_double()
+    _call("lm_wedge_ratios", theta, mu, ctypes.byref(r_f), ctypes.byref(r_b))
+    return r_f.value, r_b.value
+
+
+def wedge_slider_force(F_n, theta: float, mu: float):
+    """Eq 3.25: slider force of a set whose two actuators each push with F_n (N)."""
+    theta, mu = _angle("theta", theta), _friction(mu)
+    a = _array("F_n", F_n)
+    flat = a.reshape(-1).copy()
+    out = np.empty_like(flat)
+    _call("lm_wedge_slider_force", flat.size, _ptr(flat), theta, mu, _ptr(out))
+    return float(out[0]) if a.ndim == 0 else out.reshape(a.shape)
+
+
+def wedge_actuator_force(F_slider, theta: float, mu: float):
+    """Inverse of eq 3.25: the force F_r one actuator must deliver for the slider force F_slider
+    (ch. 4.3: 2.57 mN at 30 deg, mu 0.53 -> 2.05 mN)."""
+    theta, mu = _angle("theta", theta), _friction(mu)
+    a = _array("F_slider", F_slider)
+    flat = a.reshape(-1).copy()
+    out = np.empty_like(flat)
+    _call("lm_wedge_actuator_force", flat.size, _ptr(flat), theta, mu, _ptr(out))
+    return float(out[0]) if a.ndim == 0 else out.reshape(a.shape)
+
+
+def deflection_for_travel(dx, theta: float):
+    """Yoke travel along a flank for slider travel dx: dx / tan(theta) (20 um, 30 deg -> 34.64 um)."""
+    theta = _angle("theta", theta)
+    a = _array("dx", dx)
+    out = a / math.tan(theta)
+    return float(out) if a.ndim == 0 else out
+
+
+def check(params: MotorParams) -> None:
+    """Validate parameters (ValueError naming the parameter; ModelWarning for unbacked values)."""
+    c = params._c()
+    _call("lm_check", ctypes.byref(c))
+
+
+def simulate(params: MotorParams, t, d_free, F_blocked, F_load) -> MotorRun:
+    """Quasi-static motor over times t (n,): d_free and F_blocked (n, 4) are each set's one-side
+    characteristic, F_load (n,) or a scalar. Row 0 is the initial state (slider at x0); row k > 0
+    the state after the step t[k-1] -> t[k] with the inputs of row k held (as an FMI master)."""
+    ta = _array("t", t).reshape(-1)
+    n = ta.size
+    if n < 1:
+        raise ValueError("t: need at least one sample")
+    df = _array("d_free", d_free)
+    fb = _array("F_blocked", F_blocked)
+    for name, arr in (("d_free", df), ("F_blocked", fb)):
+        if arr.shape != (n, NSETS):
+            raise ValueError(f"{name}: expected shape {(n, NSETS)}, got {arr.shape}")
+        if np.any(arr < 0):
+            raise ValueError(f"{name}: must be >= 0")
+    fl = _array("F_load", F_load)
+    fl = np.full(n, float(fl)) if fl.size == 1 else fl.reshape(-1)
+    if fl.shape != (n,):
+        raise ValueError(f"F_load: expected {n} values, got {fl.size}")
+    if n > 1 and not np.all(np.diff(ta) > 0):
+        raise ValueError("t: must be strictly increasing")
+    inputs = np.ascontiguousarray(np.column_stack([df, fb, fl]))
+    out = np.empty((n, _NOUT))
+    c = params._c()
+    _call("lm_simulate", ctypes.byref(c), n, _ptr(ta), _ptr(inputs), _ptr(out))
+    return MotorRun(t=ta, x=out[:, _OUT_X].copy(), v=out[:, _OUT_V].copy(),
+                    d=out[:, _OUT_D:_OUT_D + NSETS].copy(), F_set=out[:, _OUT_F:_OUT_F + NSETS].copy(),
+                    engaged=out[:, _OUT_ENG:_OUT_ENG + NSETS] != 0, F_avail=out[:, _OUT_F_AVAIL].copy(),
+                    stall=out[:, _OUT_STALL] != 0)
+
+
+def proportional_actuator(I, I_ref: float, d_ref: float, F_ref: float, law: float = 1.0):
+    """A simple quasi-static actuator characteristic for tests and sizing: d_free = d_ref (I/I_ref)^law,
+    F_blocked = F_ref (I/I_ref)^law (law 1: linear, as the thesis's fig 5.5 reads its V-beam; law 2:
+    Joule-heating-like). Returns (d_free, F_blocked) with the shape of I."""
+    for name, value in (("I_ref", I_ref), ("d_ref", d_ref), ("F_ref", F_ref), ("law", law)):
+        if not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
+            raise ValueError(f"{name} = {value!r}: must be finite and > 0")
+    a = _array("I", I)
+    if np.any(a < 0):
+        raise ValueError("I: must be >= 0")
+    r = (a / I_ref) ** law
+    return d_ref * r, F_ref * r
+
+
+def simulate_drive(params: MotorParams, t, I, F_load, I_ref: float, d_ref: float, F_ref: float,
+                   law: float = 1.0) -> MotorRun:
+    """`simulate` driven by actuation currents I (n, 4) through `proportional_actuator`."""
+    d_free, F_blocked = proportional_actuator(I, I_ref, d_ref, F_ref, law)
+    return simulate(params, t, d_free, F_blocked, F_load)
