@@ -168,6 +168,7 @@ def _lib() -> ctypes.CDLL:
         "mp_workspace": [m, lim, u64, u64, ctypes.c_int, _DBL_P, sz, ctypes.POINTER(u64),
                          _DBL_P, _DBL_P, _DBL_P, log],
         "mp_forces": [m, sz, _DBL_P, _DBL_P, _DBL_P, ctypes.c_int, _DBL_P, log],
+        "mp_limit_flags": [m, lim, sz, _DBL_P, _INT_P, log],
         "mp_trapezoid_path": [sz, _DBL_P, _DBL_P, ctypes.c_double, sz, _DBL_P, _DBL_P, _DBL_P,
                               _DBL_P, log],
     }
@@ -232,6 +233,24 @@ def forward_kinematics(mech: Mechanism, P) -> tuple[np.ndarray, np.ndarray]:
     ok = np.empty(n, dtype=np.intc)
     _call("mp_fk", ctypes.byref(mech._c()), n, _ptr(Pa), _ptr(Q), _ptr(ok, _INT_P))
     return Q, ok.astype(bool)
+
+
+FLAG_SLIDER, FLAG_THETA1, FLAG_THETA2 = 1, 8, 64   # << (limb - 1), as MP_FLAG_* in core.h
+
+
+def limit_flags(mech: Mechanism, points, limits: Limits | None = None) -> np.ndarray:
+    """Per point (n,) int: 0 when every joint and slider is within `limits`, else the bits
+    FLAG_SLIDER << i, FLAG_THETA1 << i, FLAG_THETA2 << i for limb i = 0, 1, 2 outside; -1 when the
+    point has no inverse kinematics. The FMU's limit outputs are these bits."""
+    _check_mech(mech)
+    limits = Limits() if limits is None else limits
+    if not isinstance(limits, Limits):
+        raise ValueError(f"limits: expected a Limits, got {type(limits).__name__}")
+    Q = _finite("points", _points("points", points))
+    flags = np.empty(len(Q), dtype=np.intc)
+    _call("mp_limit_flags", ctypes.byref(mech._c()), ctypes.byref(limits._c()), len(Q), _ptr(Q),
+          _ptr(flags, _INT_P))
+    return flags.astype(int)
 
 
 _BOXES = {"prism": 0, "tight": 1}
@@ -385,6 +404,6 @@ def plot_forces(t, F, ax=None, title: str | None = "Slider forces (fig 3.34)"):
 
 __all__ = [
     "Mechanism", "Limits", "IKResult", "WorkspaceResult", "inverse_kinematics",
-    "forward_kinematics", "workspace", "workspace_run", "slider_forces", "trajectory",
+    "forward_kinematics", "limit_flags", "workspace", "workspace_run", "slider_forces", "trajectory",
     "trajectory_3_6_2", "plot_workspace", "plot_forces", "LF_DISCARD",
 ]

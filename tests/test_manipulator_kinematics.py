@@ -152,6 +152,14 @@ def test_flat_pose_is_singular():
     assert s6[-1] < 1e-9 * s6[0]
 
 
+def test_gamma_outside_the_dissertation_range_warns():
+    from ligafab.fmus._native import ModelWarning
+
+    with pytest.warns(ModelWarning, match="gamma"):
+        ik = mp.inverse_kinematics(mp.Mechanism(gamma=0.9), [[0, 0, 1e-4]])
+    assert ik.reachable.all()
+
+
 def test_bad_arguments_raise_value_error_naming_them():
     with pytest.raises(ValueError, match="points"):
         mp.inverse_kinematics(MECH, np.zeros((4, 2)))

@@ -240,6 +240,12 @@ def test_bad_parameters_and_inputs_are_errors_with_messages(driver):
     assert st == [0, 3] and any("finite" in m for m in logs)
 
 
+def test_gamma_outside_the_dissertation_range_is_a_warning(driver):
+    st, out, logs = _run(driver, "set gamma 0.9\ncreate\nget")
+    assert st == [1] and any("gamma" in m and m.startswith("1 ") for m in logs)
+    assert out[0]["F1"] > 0
+
+
 def test_flat_pose_is_flagged_singular_not_a_crash(driver):
     mech = mp.Mechanism()
     script = "\n".join([f"set P{j} {mech.P0!r}" for j in (1, 2, 3)] + ["create", "get"])

@@ -113,6 +113,20 @@ def test_deterministic_in_the_seed():
     assert pi == a.pi and np.array_equal(pts, a.points[:10])
 
 
+def test_limit_flags_agree_with_the_workspace():
+    lim = mp.Limits.fig("4.10")
+    r = mp.workspace_run(MECH, 1_000_000, seed=8, limits=lim, box="prism", max_points=10 ** 6)
+    assert np.all(mp.limit_flags(MECH, r.points, lim) == 0)
+    rng = np.random.default_rng(1)
+    Q = rng.uniform([-MECH.P0, -MECH.P0, 0], [MECH.P0, MECH.P0, MECH.P0], size=(200_000, 3))
+    flags = mp.limit_flags(MECH, Q, lim)
+    assert np.array_equal(flags == 0, inside_numpy(MECH, lim, Q))
+    assert np.array_equal(flags == -1, ~mp.inverse_kinematics(MECH, Q).reachable)
+    # theta2 of limb 1 is asin(X / d) (phi1 = 90 deg): X = 0.6 d is beyond 30 deg only
+    f = mp.limit_flags(MECH, [[0.6 * MECH.d, 0, 400 * UM]], lim)[0]
+    assert f & mp.FLAG_THETA2 and not f & (mp.FLAG_SLIDER | mp.FLAG_THETA1)
+
+
 def test_empty_limits_give_zero():
     lim = mp.Limits(s_min=2000 * UM, s_max=2000 * UM)   # a single slider position, no volume
     r = mp.workspace_run(MECH, 100_000, limits=lim, box="tight")

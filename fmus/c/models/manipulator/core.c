@@ -66,6 +66,10 @@ lf_status mp_geometry(const mp_mech *m, mp_geom *g, const lf_logger *log)
     g->K1 = m->gamma * m->K_theta * m->E * m->I / m->L1;
     g->K2 = m->gamma * m->K_theta * m->E * m->I / m->L2;
     g->m = *m;
+    /* section 3.5.1: gamma varies between 0.8391 and 0.8517 with the load direction ([29]) */
+    if (m->gamma < 0.8391 - 1e-12 || m->gamma > 0.8517 + 1e-12)
+        return lf_log(log, LF_WARNING, "Manipulator parameter gamma = %g is outside 0.8391-0.8517, "
+                      "the pseudo-rigid-body range the dissertation quotes (section 3.5.1)", m->gamma);
     return LF_OK;
 }
 
@@ -144,7 +148,7 @@ lf_status mp_ik(const mp_mech *mech, size_t n, const double *Q, double *P, doubl
         }
         if (ok) ok[k] = good;
     }
-    return LF_OK;
+    return st;
 }
 
 int mp_flags(const mp_geom *g, const mp_limits *l, const double P[3], const double theta1[3],
@@ -158,6 +162,27 @@ int mp_flags(const mp_geom *g, const mp_limits *l, const double P[3], const doub
         if (theta2[i] < l->theta2_min || theta2[i] > l->theta2_max) flags |= MP_FLAG_THETA2 << i;
     }
     return flags;
+}
+
+lf_status mp_limit_flags(const mp_mech *mech, const mp_limits *lim, size_t n, const double *Q,
+                         int *flags, const lf_logger *log)
+{
+    mp_geom g;
+    lf_status st = mp_geometry(mech, &g, log);
+    size_t k;
+
+    if (st >= LF_DISCARD) return st;
+    st = lf_worst(st, mp_check_limits(&g, lim, log));
+    if (st >= LF_DISCARD) return st;
+    for (k = 0; k < n; k++) {
+        double P[3], t1[3], t2[3];
+        if (is_fin(Q[3 * k]) && is_fin(Q[3 * k + 1]) && is_fin(Q[3 * k + 2])
+            && mp_ik1(&g, Q + 3 * k, P, t1, t2))
+            flags[k] = mp_flags(&g, lim, P, t1, t2);
+        else
+            flags[k] = -1;
+    }
+    return st;
 }
 
 /* ---------------------------------------------------------------- forward kinematics */
@@ -334,7 +359,7 @@ lf_status mp_fk(const mp_mech *mech, size_t n, const double *P, double *Q, int *
         if (!good) Q[3 * k] = Q[3 * k + 1] = Q[3 * k + 2] = NAN;
         if (ok) ok[k] = good;
     }
-    return LF_OK;
+    return st;
 }
 
 /* ---------------------------------------------------------------- workspace (fig 4.5, eq 4.2) */
@@ -463,7 +488,7 @@ lf_status mp_workspace(const mp_mech *mech, const mp_limits *lim, uint64_t n, ui
     lf_status st = mp_geometry(mech, &g, log);
 
     if (st >= LF_DISCARD) return st;
-    st = mp_check_limits(&g, lim, log);
+    st = lf_worst(st, mp_check_limits(&g, lim, log));
     if (st >= LF_DISCARD) return st;
     if (n == 0)
         return lf_log(log, LF_ERROR, "workspace: n = 0 sample points; need at least 1");
@@ -512,7 +537,7 @@ lf_status mp_workspace(const mp_mech *mech, const mp_limits *lim, uint64_t n, ui
     if (volume) *volume = vbox * (double)n_in / (double)n;
     if (pi) *pi = vbox * (double)n_in / (double)n / (leff * leff * leff);
     if (box_out) memcpy(box_out, box, sizeof box);
-    return LF_OK;
+    return st;
 }
 
 /* ---------------------------------------------------------------- inverse dynamics */
@@ -730,7 +755,7 @@ lf_status mp_forces(const mp_mech *mech, size_t n, const double *Q, const double
                           "pose (flat platform, Z = a): the slider forces are unbounded there",
                           k, Q[3 * k], Q[3 * k + 1], Q[3 * k + 2]);
     }
-    return LF_OK;
+    return st;
 }
 
 /* ---------------------------------------------------------------- trajectory of section 3.6.2 */

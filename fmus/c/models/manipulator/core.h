@@ -76,7 +76,8 @@ enum {
 };
 
 /* Validate the parameters (finite, positive sizes and masses, 0 < gamma <= 1, distinct limb
- * angles) and fill *geom. LF_ERROR with a message naming the parameter. */
+ * angles) and fill *geom. LF_ERROR with a message naming the parameter; LF_WARNING (geometry
+ * filled) for gamma outside the 0.8391-0.8517 range of section 3.5.1. */
 lf_status mp_geometry(const mp_mech *mech, mp_geom *geom, const lf_logger *log);
 
 /* Validate limits: finite, min <= max, theta1 within [0, 90) deg, |theta2| < 90 deg,
@@ -107,6 +108,11 @@ lf_status mp_fk(const mp_mech *mech, size_t n, const double *P, double *Q, int *
 /* Limit flags (see MP_FLAG_*) of one IK solution. */
 int mp_flags(const mp_geom *geom, const mp_limits *lim, const double P[3], const double theta1[3],
              const double theta2[3]);
+
+/* Batch limit flags of platform positions Q (n x 3): flags[k] as mp_flags(), -1 when the point
+ * has no inverse kinematics. */
+lf_status mp_limit_flags(const mp_mech *mech, const mp_limits *lim, size_t n, const double *Q,
+                         int *flags, const lf_logger *log);
 
 /* Monte Carlo workspace (fig 4.5, eq 4.2): n uniform points in the sampling box (MP_BOX_*), a
  * point is inside when its IK exists and every joint and slider is within `lim`.
