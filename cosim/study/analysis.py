@@ -39,7 +39,10 @@ def _spearman(x: np.ndarray, y: np.ndarray) -> float:
 
 
 def _num(v):
-    return float("nan") if v is None else float(v)
+    """A margin or input as a float; None and the report's +-1e308 ('not evaluated') are NaN."""
+    if v is None or abs(float(v)) >= 1e300:
+        return float("nan")
+    return float(v)
 
 
 def summarize(study, rows: list[dict], worst: int = 10) -> dict:

@@ -45,6 +45,13 @@ def as_fabricated_params(design) -> dict:
         return as_fabricated(design).parameters
 
 
+def motor_of(design) -> dict:
+    """Wedge values of the design's motor: theta, mu, tooth travel, engagement gap (SI)."""
+    m = design.motor
+    return {"theta": float(m.tooth_angle), "mu": float(m.friction),
+            "tooth_travel": float(m.tooth_travel), "engagement_gap": float(m.engagement_gap or 0.0)}
+
+
 def vbeam_of(ta: dict, **overrides):
     from ligafab.fmus import thermal
     kw = dict(L=ta["L"], w=ta["w"], h=ta["h"], beta=ta["beta"], gap=ta["gap"],
@@ -102,11 +109,11 @@ def wedge_required_force(F_slider: float, theta: float, mu: float) -> float:
 
 def cheap_evaluator(design) -> dict:
     params = as_fabricated_params(design)
-    ta, lm = params["ThermalActuator"], params["LinearMotor"]
+    ta, lm = params["ThermalActuator"], motor_of(design)
     from ligafab.fmus import thermal
     vb = vbeam_of(ta)
-    theta, mu = lm["tooth_angle"], lm["mu"]
-    d = lm.get("engagement_gap", 0.0) + lm["tooth_travel"] / math.tan(theta)
+    theta, mu = lm["theta"], lm["mu"]
+    d = lm["engagement_gap"] + lm["tooth_travel"] / math.tan(theta)
     current = float(design.actuator.drive_current)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")

@@ -7,7 +7,9 @@ document or `--evaluator` may give:
   cheap                    the closed-form check on the C models' Python APIs (fast; tests, benches)
   package.module:function  any importable function with the same signature
 
-Evaluators are resolved by name inside each worker, so only the name travels with a task.
+Evaluators are resolved by name inside each worker, so only the name travels with a task. An
+evaluator with the attribute `takes_file = True` (the verification run) is given the path of the
+sample's design document instead, written by the worker exactly as `worst/sample_<i>.yaml` is.
 """
 from __future__ import annotations
 
@@ -64,9 +66,8 @@ def margins_from_report(report: dict) -> dict:
     return {"verdict": verdict, "margins": margins}
 
 
-@lru_cache(maxsize=1)
 def _verification_function():
-    """The verification run's entry point: ligafab.cosim.verify.verify(design) -> report dict."""
+    """The verification run's entry point: ligafab.cosim.verify.run(design_path, out_dir, ...)."""
     try:
         module = importlib.import_module("ligafab.cosim.verify")
     except ModuleNotFoundError as exc:
@@ -74,14 +75,23 @@ def _verification_function():
             raise LigafabError("the verification run (ligafab.cosim.verify) is not available in this "
                                "installation; use `evaluator: cheap`") from None
         raise
-    for attr in ("verify_design", "verify"):
-        fn = getattr(module, attr, None)
-        if callable(fn):
-            return fn
-    raise LigafabError("ligafab.cosim.verify has no verify(design) function")
+    fn = getattr(module, "run", None)
+    if not callable(fn):
+        raise LigafabError("ligafab.cosim.verify has no run(design_path, out_dir) function")
+    return fn
 
 
-def verify_evaluator(design) -> dict:
-    """The full verification co-simulation of one design, reduced to verdict and margins."""
-    report = _verification_function()(design)
+def verify_evaluator(design_file) -> dict:
+    """`ligafab verify` of one sample's design file (written by the worker), reduced to margins.
+
+    The report folder is temporary: a study keeps verdicts and margins, and the worst samples'
+    design files are written so that `ligafab verify` reproduces any of them in full."""
+    import tempfile
+    from pathlib import Path
+    with tempfile.TemporaryDirectory(prefix="ligafab-verify-") as tmp:
+        report = _verification_function()(design_file, out_dir=Path(tmp) / "report", progress=False,
+                                          log=lambda *a, **k: None)
     return margins_from_report(report)
+
+
+verify_evaluator.takes_file = True

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import os
 import socket
+import tempfile
 import time
 import traceback
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
@@ -39,7 +40,11 @@ def evaluate_sample(study, source, index: int) -> dict:
     try:
         evaluate = resolve_evaluator(study.evaluator)
         varied = design_paths.apply_overrides(source.load(), inputs)
-        out = evaluate(varied)
+        if getattr(evaluate, "takes_file", False):  # e.g. the verification run: a design file
+            with tempfile.TemporaryDirectory(prefix="ligafab-sample-") as tmp:
+                out = evaluate(source.write_sample(tmp, inputs, f"# sample {index}\n"))
+        else:
+            out = evaluate(varied)
         verdict = out.get("verdict")
         if verdict not in ("pass", "fail"):
             raise LigafabError(f"evaluator returned verdict {verdict!r} (expected pass or fail)")
@@ -129,7 +134,7 @@ def run_dask(study, design, todo, store_result, *, client, chunk=1, window=None)
                              key=f"{prefix}-{part[0]}-{part[-1]}-{os.getpid()}-{time.monotonic_ns()}")
 
     first = [submit(queue.pop()) for _ in range(min(window, len(queue)))]
-    stream = as_completed(first)
+    stream = as_completed(first, loop=client.loop)
     for fut in stream:
         try:
             results = fut.result()

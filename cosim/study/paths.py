@@ -197,6 +197,74 @@ def numeric_paths(design, limit: int = 60) -> list[str]:
     return out
 
 
+# -- writing design documents ------------------------------------------------------------------
+def _raw_set(raw, parts, text):
+    node = raw
+    for k, key in enumerate(parts):
+        last = k == len(parts) - 1
+        if isinstance(node, list):
+            if isinstance(key, int):
+                idx = key
+            else:
+                idx = next(i for i, item in enumerate(node) if isinstance(item, dict) and item.get("name") == key)
+            if last:
+                node[idx] = text
+            node = node[idx]
+        else:
+            if last:
+                node[key] = text
+            else:
+                node = node.setdefault(key, {})
+    return raw
+
+
+def _raw_get(raw, parts):
+    node = raw
+    for key in parts:
+        if isinstance(node, list) and not isinstance(key, int):
+            node = next((i for i in node if isinstance(i, dict) and i.get("name") == key), None)
+        elif isinstance(node, list):
+            node = node[key] if key < len(node) else None
+        elif isinstance(node, dict):
+            node = node.get(key)
+        else:
+            return None
+        if node is None:
+            return None
+    return node
+
+
+def format_like(si_value, template):
+    """An SI value written in the unit its template scalar used ('3000 um' -> '3012.5 um')."""
+    from ligafab.process.units import format_si
+    if isinstance(template, bool):
+        return bool(si_value)
+    if isinstance(template, int):
+        return int(round(si_value))
+    if isinstance(template, float):
+        return float(si_value)
+    unit = str(template).strip().split(None, 1)[1] if " " in str(template).strip() else None
+    if unit is None:
+        return float(si_value)
+    return format_si(si_value, unit, digits=12)
+
+
+def design_text_with(design_text: str, overrides: dict, header: str) -> str:
+    """The design document with each override written in the unit its field already uses."""
+    import yaml
+    raw = yaml.safe_load(design_text)
+    for path, value in overrides.items():
+        parts = split(path)
+        template = _raw_get(raw, parts)
+        if template is None and parts[0] == "metrology":  # metrology quantities are lengths
+            text = f"{value * 1e6:.12g} um"
+        else:
+            text = format_like(value, template)
+        _raw_set(raw, parts, text)
+    body = yaml.safe_dump(raw, sort_keys=False, default_flow_style=None, width=100, allow_unicode=True)
+    return header + body
+
+
 def load_design_file(path):
     """Load a design document with the project's loader (ligafab.process.recipes.load_design)."""
     from ligafab.process.recipes import load_design
@@ -225,6 +293,17 @@ class DesignSource:
 
     def load(self):
         return _parse_source(self)
+
+    def write_sample(self, folder, overrides: dict, header: str = "") -> str:
+        """Write the design with `overrides` as folder/designs/<name>.yaml, its process recipe
+        beside it in folder/process/ (where the loader looks first); return the design path."""
+        from pathlib import Path
+        from ligafab.atomic import write_text
+        folder = Path(folder)
+        design_path = folder / "designs" / Path(self.design_file).name
+        write_text(folder / "process" / Path(self.process_file).name, self.process_text)
+        write_text(design_path, design_text_with(self.design_text, overrides, header))
+        return str(design_path)
 
 
 @functools.lru_cache(maxsize=8)

@@ -15,12 +15,11 @@ import math
 
 from pathlib import Path
 
-import yaml
-
 from ligafab.atomic import write_bytes, write_text
 from ligafab.errors import LigafabError
 
 from . import analysis, paths as design_paths, store as store_mod
+from .paths import design_text_with
 from .document import Study
 from .execution import connect, run_dask, run_local
 
@@ -134,77 +133,11 @@ def _jsonable(obj):
     return obj
 
 
-def _raw_set(raw, parts, text):
-    node = raw
-    for k, key in enumerate(parts):
-        last = k == len(parts) - 1
-        if isinstance(node, list):
-            if isinstance(key, int):
-                idx = key
-            else:
-                idx = next(i for i, item in enumerate(node) if isinstance(item, dict) and item.get("name") == key)
-            if last:
-                node[idx] = text
-            node = node[idx]
-        else:
-            if last:
-                node[key] = text
-            else:
-                node = node.setdefault(key, {})
-    return raw
-
-
-def _raw_get(raw, parts):
-    node = raw
-    for key in parts:
-        if isinstance(node, list) and not isinstance(key, int):
-            node = next((i for i in node if isinstance(i, dict) and i.get("name") == key), None)
-        elif isinstance(node, list):
-            node = node[key] if key < len(node) else None
-        elif isinstance(node, dict):
-            node = node.get(key)
-        else:
-            return None
-        if node is None:
-            return None
-    return node
-
-
-def format_like(si_value, template):
-    """An SI value written in the unit its template scalar used ('3000 um' -> '3012.5 um')."""
-    from ligafab.process.units import format_si
-    if isinstance(template, bool):
-        return bool(si_value)
-    if isinstance(template, int):
-        return int(round(si_value))
-    if isinstance(template, float):
-        return float(si_value)
-    unit = str(template).strip().split(None, 1)[1] if " " in str(template).strip() else None
-    if unit is None:
-        return float(si_value)
-    return format_si(si_value, unit, digits=12)
-
-
-def design_text_with(design_file: str, overrides: dict, header: str) -> str:
-    """The design document with each override written in the unit its field already uses."""
-    raw = yaml.safe_load(Path(design_file).read_text(encoding="utf-8"))
-    for path, value in overrides.items():
-        parts = design_paths.split(path)
-        template = _raw_get(raw, parts)
-        if template is None and parts[0] == "metrology":  # metrology quantities are lengths
-            text = f"{value * 1e6:.12g} um"
-        else:
-            text = format_like(value, template)
-        _raw_set(raw, parts, text)
-    body = yaml.safe_dump(raw, sort_keys=False, default_flow_style=None, width=100, allow_unicode=True)
-    return header + body
-
-
 def sample_design_text(study: Study, inputs: dict, index: int) -> str:
     header = (f"# Sample {index} of study {study.name} (seed {study.seed}), written by ligafab sweep.\n"
               f"# Base design: {study.design_file}\n"
               + "".join(f"#   {k} = {v!r} (SI)\n" for k, v in inputs.items()))
-    return design_text_with(study.design_file, inputs, header)
+    return design_text_with(Path(study.design_file).read_text(encoding="utf-8"), inputs, header)
 
 
 def summary_markdown(s: dict) -> str:

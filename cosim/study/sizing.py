@@ -113,7 +113,7 @@ def size_design(design, *, F_s: float | None = None, conservative: bool = True,
                 d_r: float | None = None, dt: float = 2e-3) -> Sizing:
     """Fig 4.11 on ligafab's models. Geometry not given comes from the design as fabricated."""
     params = cheap.as_fabricated_params(design)
-    ta, lm = params["ThermalActuator"], params["LinearMotor"]
+    ta, lm = params["ThermalActuator"], cheap.motor_of(design)
     sources = {}
 
     def pick(name, given, default, src):
@@ -128,13 +128,13 @@ def size_design(design, *, F_s: float | None = None, conservative: bool = True,
     beta = pick("beta", beta, ta["beta"], "design")
     gap = pick("gap", gap, ta["gap"], "design as fabricated (sacrificial layers below)")
     T_amb = float(ta.get("T_ambient", 298.0))
-    theta, mu = float(lm["tooth_angle"]), float(lm["mu"])
+    theta, mu = lm["theta"], lm["mu"]
     tg = design.targets
     T_limit = pick("T_limit", T_limit, getattr(tg, "beam_temperature", None) or 600.0,
                    "design targets.beam_temperature")
     force_margin = pick("force_margin", force_margin, getattr(tg, "force_margin", None) or 1.0,
                         "design targets.force_margin")
-    e_gap = pick("engagement_gap", engagement_gap, lm.get("engagement_gap", 0.0), "design motor")
+    e_gap = pick("engagement_gap", engagement_gap, lm["engagement_gap"], "design motor")
     if not (L_grid > 0 and L_max > 0):
         raise LigafabError("the length grid and maximum length must be positive")
     if not T_limit > T_amb:
@@ -241,7 +241,8 @@ def size_design(design, *, F_s: float | None = None, conservative: bool = True,
 
 def sized_design_text(design_file: str, sizing: Sizing) -> str:
     """The design document with the sized beam length, pairs and drive current written back."""
-    from .runner import design_text_with
+    from pathlib import Path
+    from .paths import design_text_with
     overrides = {"actuator.beam_length": sizing.L, "actuator.n_pairs": sizing.n_pairs,
                  "actuator.drive_current": round(sizing.I_set, 4)}
     notes = [f"# Sized by `ligafab size` (fig 4.11, ch. 4.3) from {design_file}.",
@@ -253,4 +254,5 @@ def sized_design_text(design_file: str, sizing: Sizing) -> str:
         if sizing.sources.get(name) == "option":
             notes.append(f"# NOTE: sized with {name} = {getattr(sizing, name):.6g} (SI) given as an option;"
                          " the process and design must deliver it for `ligafab verify` to agree.")
-    return design_text_with(design_file, overrides, "\n".join(notes) + "\n")
+    return design_text_with(Path(design_file).read_text(encoding="utf-8"), overrides,
+                            "\n".join(notes) + "\n")
