@@ -13,7 +13,7 @@ from typing import Any
 
 from ligafab.errors import InputError
 from ligafab.process.units import DIMENSIONS, QUANTITY_PATTERN, UnitProblem, format_si, parse_quantity
-from ligafab.process.yamlsrc import Map, Node, Scalar, Seq, describe
+from ligafab.process.yamlsrc import Map, Node, Scalar, Seq, describe, one_line
 
 _MISSING = object()
 
@@ -25,7 +25,8 @@ class Context:
 
 def _fail(ctx: Context, node_or_line, path: str, message: str, allowed: str | None = None):
     line = node_or_line if isinstance(node_or_line, int) or node_or_line is None else node_or_line.line
-    raise InputError(message, file=ctx.file, line=line, field=path or None, allowed=allowed)
+    raise InputError(one_line(message), file=ctx.file, line=line, field=one_line(path) or None,
+                     allowed=one_line(allowed))
 
 
 class Kind:
@@ -365,5 +366,6 @@ def _join(path: str, key: str) -> str:
 
 def fail(record: Record, key: str | None, message: str, allowed: str | None = None, path: str = ""):
     """Raise InputError at `record`'s key (used by cross-field checks)."""
-    raise InputError(message, file=record.file, line=record.line_of(key),
-                     field=_join(path, key) if key else (path or None), allowed=allowed)
+    raise InputError(one_line(message), file=record.file, line=record.line_of(key),
+                     field=one_line(_join(path, key) if key else (path or None)),
+                     allowed=one_line(allowed))

@@ -11,12 +11,25 @@ from typing import Any
 
 import yaml
 
-from ligafab.errors import InputError
+from ligafab.errors import InputError as _InputError
 
 _Loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 _PLAIN = "tag:yaml.org,2002:"
 _SCALAR_TAGS = {_PLAIN + t for t in ("str", "int", "float", "bool", "null", "timestamp")}
 MAX_NODES = 200_000  # alias bombs expand by reference; stop them here
+
+
+def one_line(text: str | None) -> str | None:
+    """User text made printable on one line (control characters escaped)."""
+    if text is None:
+        return None
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(text))
+
+
+def InputError(message, *, file=None, line=None, field=None, allowed=None):  # noqa: N802
+    """ligafab.errors.InputError with every text made one line."""
+    return _InputError(one_line(message), file=file, line=line, field=one_line(field),
+                       allowed=one_line(allowed))
 
 
 @dataclass(frozen=True)
