@@ -1,0 +1,134 @@
+"""`ligafab plan` and `ligafab stress`: exit codes, one-line errors, outputs written atomically."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from ligafab.cosim.cli import main
+
+ROOT = Path(__file__).resolve().parents[1] / "recipes"
+
+
+def run(args, capsys):
+    code = main(args)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_plan_default_design(capsys):
+    code, out, err = run(["plan"], capsys)
+    assert code == 0 and err == ""
+    assert "L2" in out and "verdict: pass" in out and "0.5 A/dm^2" in out
+
+
+def test_plan_writes_json_csv_chart(tmp_path, capsys):
+    paths = [tmp_path / "plan.json", tmp_path / "plan.csv", tmp_path / "plan.png"]
+    code, _, _ = run(["plan", "--json", str(paths[0]), "--csv", str(paths[1]),
+                      "--chart", str(paths[2]), "--traveler"], capsys)
+    assert code == 0
+    doc = json.loads(paths[0].read_text())
+    assert [row["name"] for row in doc["layers"]] == ["L1", "L2", "L3", "L4"]
+    assert paths[1].read_text().count("\n") == 5
+    assert paths[2].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    first = paths[0].read_bytes()
+    assert run(["plan", "--json", str(paths[0])], capsys)[0] == 0
+    assert paths[0].read_bytes() == first  # byte-identical for the same input
+    assert not list(tmp_path.glob(".*.tmp"))
+
+
+def test_plan_with_manifest(tmp_path, capsys):
+    manifest = tmp_path / "manifest.json"
+    manifest.write_text(json.dumps({"masks": [
+        {"name": n, "process_layer": n, "open_area_m2": 1e-4, "tone": "digitized data clear"}
+        for n in ("L1", "L2", "L3", "L4")]}))
+    code, out, _ = run(["plan", "--manifest", str(manifest), "--json", str(tmp_path / "p.json")],
+                       capsys)
+    assert code == 0 and "mask manifest" in out
+    doc = json.loads((tmp_path / "p.json").read_text())
+    assert all(row["open_area_cm2"] == 1.0 for row in doc["layers"])
+
+
+def test_plan_process_alone_and_su8_fails(capsys):
+    code, out, _ = run(["plan", "--process", str(ROOT / "process" / "su8-2layer.yaml"),
+                        "--open-area", "L1=1 cm^2", "--open-area", "L2=2 cm^2"], capsys)
+    assert code == 1 and "resist.sacrificial_removable" in out and "verdict: fail" in out
+
+
+def test_bad_recipe_exits_2_with_one_line_and_leaves_outputs(tmp_path, capsys):
+    (tmp_path / "designs").mkdir()
+    (tmp_path / "process").mkdir()
+    recipe = (ROOT / "process" / "uv-liga-4layer.yaml").read_text()
+    (tmp_path / "process" / "uv-liga-4layer.yaml").write_text(
+        recipe.replace("temperature: 40 degC", "temperature: 40 kg"))
+    design = tmp_path / "designs" / "d.yaml"
+    design.write_text((ROOT / "designs" / "micromanipulator.yaml").read_text())
+    out_json = tmp_path / "plan.json"
+    out_json.write_text("previous plan\n")
+    code, out, err = run(["plan", str(design), "--json", str(out_json)], capsys)
+    assert code == 2 and out == ""
+    assert len(err.strip().splitlines()) == 1
+    assert "uv-liga-4layer.yaml:" in err and "bath.temperature" in err and "temperature" in err
+    assert out_json.read_text() == "previous plan\n"
+
+
+def test_failed_write_leaves_existing_file(tmp_path, monkeypatch, capsys):
+    from ligafab.process import planner
+    target = tmp_path / "plan.json"
+    target.write_text("previous plan\n")
+
+    def broken(result):
+        raise RuntimeError("disk full")
+    monkeypatch.setattr(planner, "plan_csv", broken)
+    with pytest.raises(RuntimeError):
+        main(["plan", "--json", str(target), "--csv", str(tmp_path / "x.csv")])
+    assert target.read_text() == "previous plan\n"
+    assert not list(tmp_path.glob(".*.tmp"))
+
+
+def test_missing_design_and_bad_options(tmp_path, capsys):
+    code, _, err = run(["plan", str(tmp_path / "nope.yaml")], capsys)
+    assert code == 2 and "not found" in err
+    code, _, err = run(["plan", "--open-area", "L1=3 kg"], capsys)
+    assert code == 2 and "--open-area" in err
+    code, _, err = run(["plan", "--manifest", str(tmp_path / "nope.json")], capsys)
+    assert code == 2
+
+
+def test_schema_option_writes_both(tmp_path, capsys):
+    code, out, _ = run(["plan", "--schema", str(tmp_path)], capsys)
+    assert code == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["design.schema.json",
+                                                          "process.schema.json"]
+
+
+def test_stress_strip_and_gradient(tmp_path, capsys):
+    code, out, _ = run(["stress", "-U", "5", "-K", "0.4", "-W", "41.1 mg", "--spread", "apart",
+                        "--json", str(tmp_path / "s.json")], capsys)
+    assert code == 0 and "+2838.8 psi" in out and "tensile" in out
+    assert json.loads((tmp_path / "s.json").read_text())["stress_psi"] == pytest.approx(2838.8, abs=0.1)
+    code, out, _ = run(["stress", "--cantilever", "--length", "500 um", "--deflection", "2 um"],
+                       capsys)
+    assert code == 0 and "4.174 MPa/um" in out
+
+
+def test_stress_errors(capsys):
+    code, _, err = run(["stress", "-U", "5", "-W", "41 mg", "--spread", "apart"], capsys)
+    assert code == 2 and "K" in err and "no default" in err
+    code, out, _ = run(["stress", "-U", "25", "-K", "0.4", "-W", "41 mg", "--spread", "apart"],
+                       capsys)
+    assert code == 1 and "stress.scale_range" in out
+    code, _, err = run(["stress", "-U", "5", "-K", "0.4", "-W", "41 um", "--spread", "apart"],
+                       capsys)
+    assert code == 2 and "--weight" in err
+
+
+def test_console_script_has_no_traceback(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("kind: process\nname: !!python/object/apply:os.system [echo hi]\n")
+    proc = subprocess.run([sys.executable, "-m", "ligafab", "plan", "--process", str(bad),
+                           "--open-area", "L1=1 cm^2"], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2
+    assert "Traceback" not in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
+    assert "bad.yaml:2" in proc.stderr and "tag" in proc.stderr
