@@ -7,7 +7,8 @@ binaries/x86_64-linux/<id>.so) compiled from exactly those sources with the syst
 (-std=c99 -Wall -Wextra -Werror, -fvisibility=hidden: only the fmi2*/fmi3* entry points are
 exported). The zip is deterministic: sorted entries, fixed timestamps and permissions, so the same
 inputs give a byte-identical FMU. Binaries are cached by a digest of the staged sources (the start
-values live in model_vars.c, so they are part of the key), the flags and the compiler.
+values live in model_vars.c, so they are part of the key), the flags and the compiler; object files
+are cached too, so new start values cost one compile of model_vars.c and a link.
 
 Layout of sources/ (FMPy compiles with sources/ as the only include directory):
     lf_model.h lf_log.c ...        fmus/c/include/*.h and fmus/c/common/*
@@ -23,6 +24,7 @@ from __future__ import annotations
 
 import hashlib
 import io
+import os
 import subprocess
 import tempfile
 import zipfile
@@ -35,7 +37,7 @@ from ligafab.atomic import write_bytes
 from ligafab.errors import LigafabError
 
 from . import codegen
-from .build import CFLAGS, COMMON, C_ROOT, INCLUDE, MODELS, BuildError, cache_root, compile_shared, compiler
+from .build import CFLAGS, COMMON, C_ROOT, INCLUDE, MODELS, BuildError, cache_root, compiler
 
 FMI = C_ROOT / "fmi"
 FMI_FLAGS = ["-fvisibility=hidden", "-Wl,-z,defs"]
@@ -65,10 +67,26 @@ def resolve_model(name: str | Path, models_root: Path = MODELS) -> codegen.Model
     folder = models_root / str(name)
     if (folder / "variables.yaml").is_file():
         return codegen.load_spec(folder, models_root)
-    specs = model_specs(models_root)
-    if str(name) in specs:
-        return specs[str(name)]
-    raise LigafabError(f"no model {name!r} (models with a variables.yaml: {', '.join(specs) or 'none'})")
+    # by identifier: only the matching table is validated, so one broken table elsewhere does not matter
+    known = []
+    for folder in codegen.find_model_dirs(models_root):
+        ident = _identifier_of(folder)
+        known.append(ident or folder.name)
+        if ident == str(name):
+            return codegen.load_spec(folder, models_root)
+    raise LigafabError(f"no model {name!r} (models with a variables.yaml and a model.c: "
+                       f"{', '.join(sorted(known)) or 'none'})")
+
+
+def _identifier_of(folder: Path) -> str | None:
+    """The `model:` of a variables.yaml without validating the rest (None if unreadable)."""
+    import yaml
+
+    try:
+        doc = yaml.safe_load((folder / "variables.yaml").read_text(encoding="utf-8"))
+    except (OSError, yaml.YAMLError):
+        return None
+    return doc.get("model") if isinstance(doc, dict) else None
 
 
 def stage_sources(spec: codegen.ModelSpec, fmi_version: int) -> tuple[dict[str, bytes], str]:
@@ -112,6 +130,33 @@ def _build_flags() -> list[str]:
     return [*CFLAGS, *FMI_FLAGS]
 
 
+def _run(cmd: list[str], cwd: Path) -> None:
+    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd)
+    if proc.returncode != 0:
+        raise BuildError(f"C build failed ({' '.join(cmd)}):\n{proc.stderr.strip()}")
+
+
+def _object(src: Path, rel: str, files: Mapping[str, bytes], headers_digest: str) -> Path:
+    """One cached object file: keyed by the source, every staged header, the flags and the compiler.
+
+    The layer, common and model objects do not depend on the start values (those live in
+    model_vars.c), so a build with new start values compiles only model_vars.c and links."""
+    h = hashlib.sha256(f"{' '.join(_build_flags())}\0{compiler_identity()}\0{headers_digest}\0{rel}\0".encode())
+    h.update(files[rel])
+    obj = cache_root() / "obj" / h.hexdigest()[:24] / (Path(rel).stem + ".o")
+    if not obj.exists():
+        obj.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{obj.name}.", suffix=".tmp", dir=obj.parent)
+        os.close(fd)
+        try:
+            _run([compiler(), *_build_flags(), "-c", "-I.", rel, "-o", tmp], cwd=src)
+            os.replace(tmp, obj)
+        finally:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+    return obj
+
+
 def binary(spec: codegen.ModelSpec, fmi_version: int, files: Mapping[str, bytes]) -> tuple[Path, bool]:
     """The compiled <id>.so for these staged sources (path in the cache, and whether it was built now)."""
     h = hashlib.sha256()
@@ -121,12 +166,24 @@ def binary(spec: codegen.ModelSpec, fmi_version: int, files: Mapping[str, bytes]
     out = cache_root() / "fmu" / h.hexdigest()[:24] / f"{spec.model}.so"
     if out.exists():
         return out, False
+    hh = hashlib.sha256()
+    for rel in sorted(r for r in files if r.endswith(".h")):
+        hh.update(rel.encode() + b"\0" + files[rel] + b"\0")
     with tempfile.TemporaryDirectory(prefix="ligafab-fmu-") as tmp:
         src = Path(tmp) / "sources"
         for rel, data in files.items():
             (src / rel).parent.mkdir(parents=True, exist_ok=True)
             (src / rel).write_bytes(data)
-        compile_shared([src / rel for rel in c_sources(files)], out, [src], FMI_FLAGS)
+        objects = [_object(src, rel, files, hh.hexdigest()) for rel in c_sources(files)]
+        out.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp_out = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent)
+        os.close(fd)
+        try:
+            _run([compiler(), *_build_flags(), "-shared", *map(str, objects), "-o", tmp_out, "-lm"], cwd=src)
+            os.replace(tmp_out, out)
+        finally:
+            if os.path.exists(tmp_out):
+                os.unlink(tmp_out)
     return out, True
 
 
