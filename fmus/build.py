@@ -4,6 +4,8 @@
 plus `c/common/*.c`: the same physics functions that the FMU binaries are built from.
 The cache lives in $LIGAFAB_CACHE (default ~/.cache/ligafab); a build goes to a temporary
 file that is renamed into place, so concurrent processes never load a half-written library.
+The FMU binaries (fmus/package.py) use the same compiler, flags and cache root; `warm_fmu_cache()`
+(run by `python -m ligafab.fmus.build`, i.e. by install.sh) prebuilds them.
 """
 from __future__ import annotations
 
@@ -93,5 +95,23 @@ def library() -> ctypes.CDLL:
     return ctypes.CDLL(str(library_path()))
 
 
+def warm_fmu_cache() -> list[str]:
+    """Compile every model's FMU binaries (FMI 2.0 and 3.0) into the cache, so the first
+    `ligafab fmus`/`verify` only compiles model_vars.c and links. Returns problems (not raised)."""
+    from . import codegen, package
+
+    problems = []
+    for folder in codegen.find_model_dirs(MODELS):
+        try:
+            spec = codegen.load_spec(folder, MODELS)
+            for version in (2, 3):
+                package.fmu_entries(spec, version)
+        except LigafabError as exc:
+            problems.append(str(exc))
+    return problems
+
+
 if __name__ == "__main__":
     print(library_path())
+    for problem in warm_fmu_cache():
+        print(f"warning: FMU not prebuilt: {problem}")
