@@ -132,3 +132,19 @@ def test_default_elements_match_variables_yaml():
     for name in ("L", "w", "h", "beta", "gap", "n_pairs", "T_ambient", "conservative",
                  "temperature_dependent", "E"):
         assert starts[name] == getattr(vb, name), name
+
+
+@pytest.mark.parametrize("conservative", [True, False])
+def test_hot_steady_states_agree_with_the_long_transient(conservative):
+    # far beyond the 600 K limit the plain Newton iteration from ambient fails; the steady solver
+    # must still find the state the transient settles to (and warn above the melting point)
+    vb = th.VBeam(**GOOD, conservative=conservative)
+    for current in (0.6, 0.7):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ModelWarning)
+            ss = th.steady(vb, current)
+            tr = th.transient(vb, np.linspace(0.0, 20.0, 201), current)
+        assert tr.T_max[-1] == pytest.approx(float(ss.T_max), rel=1e-9)
+        assert tr.d_free[-1] == pytest.approx(float(ss.d_free), rel=1e-9)
+    with pytest.warns(ModelWarning, match="melting point"):
+        th.steady(vb, 0.74)

@@ -30,8 +30,9 @@
 /* Numerics */
 #define TA_NEWTON_TOL 1e-8   /* K, on the largest Newton correction */
 #define TA_NEWTON_MAX 60
-#define TA_T_LIMIT 1e4       /* K: beyond this the iteration is treated as a thermal runaway */
+#define TA_T_LIMIT 3000.0    /* K: a field beyond this (nickel melts at 1728 K) counts as a runaway */
 #define TA_T_MELT 1728.0     /* K: melting point of nickel (warning) */
+#define TA_SPLIT_DEPTH 10    /* a failed step is retried as halves down to h / 2^10 */
 
 struct ta_solver {
     ta_params p;
@@ -47,7 +48,7 @@ struct ta_solver {
     double U0;          /* Kirchhoff antiderivative at T_ambient */
     int warned_melt;
     double *T;          /* field, n + 1 nodes */
-    double *w0, *w1, *w2, *w3; /* n + 1 each: step copies */
+    double *w0, *w1, *w2, *w3, *w4; /* n + 1 each: step copies */
     double *phi, *a, *dg, *g, *cp, *rp; /* n + 1 each: Newton scratch */
 };
 
@@ -155,7 +156,7 @@ lf_status ta_check(const ta_params *p, const lf_logger *log)
 
 /* ---- solver object ------------------------------------------------------------------------- */
 
-#define TA_NARRAYS 11
+#define TA_NARRAYS 12
 
 lf_status ta_solver_create(ta_solver **out, const ta_params *p, const lf_logger *log)
 {
@@ -195,6 +196,7 @@ lf_status ta_solver_create(ta_solver **out, const ta_params *p, const lf_logger 
     s->w0 = block + nn; s->w1 = block + 2 * nn; s->w2 = block + 3 * nn; s->w3 = block + 4 * nn;
     s->phi = block + 5 * nn; s->a = block + 6 * nn; s->dg = block + 7 * nn;
     s->g = block + 8 * nn; s->cp = block + 9 * nn; s->rp = block + 10 * nn;
+    s->w4 = block + 11 * nn;
     for (i = 0; i <= s->n; i++)
         s->T[i] = p->T_ambient;
     *out = s;
@@ -286,8 +288,15 @@ static int solve_stage(ta_solver *s, double J2, double ct, const double *Tprev, 
         }
         if (!(Tmax < TA_T_LIMIT) || !isfinite(dmax))
             return -1;
-        if (dmax <= TA_NEWTON_TOL)
+        if (dmax <= TA_NEWTON_TOL) {
+            /* in the runaway regime the equation has a spurious root near rho(T) = 0 (T < 0 K):
+             * refuse anything far below ambient (physical undershoot of a step is a few % of
+             * the temperature rise) */
+            for (i = 1; i <= n; i++)
+                if (T[i] < 0.5 * Ta)
+                    return -1;
             return 0;
+        }
     }
     return -1;
 }
@@ -305,54 +314,118 @@ static double current_density_sq(const ta_solver *s, double I)
     return J * J;
 }
 
+/* Fallback when Newton from ambient fails: pseudo-transient continuation. Backward Euler steps
+ * from ambient with a step that doubles on success and halves on failure, polished by Newton on
+ * the steady equation once the step is long against every time constant. Fails (-1) if the
+ * heating runs away (the field passes TA_T_LIMIT) or the step collapses. */
+static int pseudo_transient(ta_solver *s, double J2, double *T)
+{
+    const double tscale = s->cD / s->G; /* substrate-loss time constant, eq 3.22 second term */
+    double h = 1e-2 * tscale, *Tprev = s->w3, *Ttry = s->w2;
+    const size_t bytes = (size_t)(s->n + 1) * sizeof(double);
+    int it;
+
+    set_ambient(s, T);
+    for (it = 0; it < 400; it++) {
+        memcpy(Tprev, T, bytes);
+        memcpy(Ttry, T, bytes);
+        if (solve_stage(s, J2, 1.0 / h, Tprev, Ttry) == 0) {
+            memcpy(T, Ttry, bytes);
+            if (h > 1e6 * tscale) {
+                memcpy(Ttry, T, bytes);
+                if (solve_stage(s, J2, 0.0, NULL, Ttry) == 0) {
+                    memcpy(T, Ttry, bytes);
+                    return 0;
+                }
+            }
+            h *= 2.0;
+        } else {
+            h *= 0.25;
+            if (h < 1e-8 * tscale)
+                return -1;
+        }
+    }
+    return -1;
+}
+
+static int below_ambient(const ta_solver *s, const double *T)
+{
+    int i;
+    for (i = 1; i <= s->n; i++)
+        if (T[i] < s->p.T_ambient * (1.0 - 1e-9))
+            return 1;
+    return 0;
+}
+
 lf_status ta_solver_steady(ta_solver *s, double I, const lf_logger *log)
 {
     const double J2 = current_density_sq(s, I);
     double *T = s->w0;
-    int i;
 
     if (!isfinite(I))
         return lf_log(log, LF_ERROR, "I = %g A: the current must be finite", I);
     set_ambient(s, T);
-    if (solve_stage(s, J2, 0.0, NULL, T) != 0)
-        return lf_log(log, LF_ERROR, "no steady state at I = %g A: the Newton iteration diverged "
-                      "(thermal runaway: Joule heating outgrows the losses)", I);
-    for (i = 1; i <= s->n; i++) {
-        if (T[i] < s->p.T_ambient - 1e-9 * s->p.T_ambient)
-            return lf_log(log, LF_ERROR, "no steady state at I = %g A: thermal runaway (the "
-                          "resistance rise outgrows the losses)", I);
-    }
+    /* Newton from ambient; where it fails or lands on the spurious root below ambient that the
+     * linearised runaway regime has, pseudo-transient continuation from ambient */
+    if (!(solve_stage(s, J2, 0.0, NULL, T) == 0 && !below_ambient(s, T))
+        && !(pseudo_transient(s, J2, T) == 0 && !below_ambient(s, T)))
+        return lf_log(log, LF_ERROR, "no steady state at I = %g A: thermal runaway (Joule heating "
+                      "outgrows the losses below %g K)", I, TA_T_LIMIT);
     memcpy(s->T, T, (size_t)(s->n + 1) * sizeof(double));
     return LF_OK;
 }
 
-/* One step of h: Richardson-extrapolated backward Euler, T = 2 BE(h/2)BE(h/2) - BE(h). */
-lf_status ta_solver_step(ta_solver *s, double I, double h, const lf_logger *log)
+/* One step of h: Richardson-extrapolated backward Euler, T = 2 BE(h/2)BE(h/2) - BE(h)
+ * (second order, L-stable: the amplification factor tends to 0 for stiff modes). Returns 0, or -1
+ * with s->T unchanged. */
+static int extrapolated_step(ta_solver *s, double J2, double h)
 {
     const int nn = s->n + 1;
-    const double J2 = current_density_sq(s, I);
     double *T0 = s->T, *Th = s->w1, *Tf = s->w2;
     int i;
+
+    memcpy(Th, T0, (size_t)nn * sizeof(double));
+    if (solve_stage(s, J2, 2.0 / h, T0, Th) != 0)
+        return -1;
+    memcpy(s->w3, Th, (size_t)nn * sizeof(double));
+    if (solve_stage(s, J2, 2.0 / h, s->w3, Th) != 0)
+        return -1;
+    memcpy(Tf, Th, (size_t)nn * sizeof(double));
+    if (solve_stage(s, J2, 1.0 / h, T0, Tf) != 0)
+        return -1;
+    for (i = 1; i < nn; i++)
+        T0[i] = 2.0 * Th[i] - Tf[i];
+    return 0;
+}
+
+/* h as one step or, where Newton fails (a large jump far from the state), as two halves, down to
+ * 2^-depth h. */
+static int advance(ta_solver *s, double J2, double h, int depth)
+{
+    if (extrapolated_step(s, J2, h) == 0)
+        return 0;
+    if (depth == 0)
+        return -1;
+    if (advance(s, J2, 0.5 * h, depth - 1) != 0)
+        return -1;
+    return advance(s, J2, 0.5 * h, depth - 1);
+}
+
+lf_status ta_solver_step(ta_solver *s, double I, double h, const lf_logger *log)
+{
+    const size_t bytes = (size_t)(s->n + 1) * sizeof(double);
 
     if (!isfinite(I))
         return lf_log(log, LF_ERROR, "I = %g A: the current must be finite", I);
     if (!(isfinite(h) && h > 0.0))
         return lf_log(log, LF_ERROR, "step h = %g s must be finite and > 0", h);
-    memcpy(Th, T0, (size_t)nn * sizeof(double));
-    if (solve_stage(s, J2, 2.0 / h, T0, Th) != 0)
-        goto fail;
-    memcpy(s->w3, Th, (size_t)nn * sizeof(double));
-    if (solve_stage(s, J2, 2.0 / h, s->w3, Th) != 0)
-        goto fail;
-    memcpy(Tf, Th, (size_t)nn * sizeof(double));
-    if (solve_stage(s, J2, 1.0 / h, T0, Tf) != 0)
-        goto fail;
-    for (i = 1; i < nn; i++)
-        T0[i] = 2.0 * Th[i] - Tf[i];
-    return LF_OK;
-fail:
+    memcpy(s->w4, s->T, bytes);
+    if (advance(s, current_density_sq(s, I), h, TA_SPLIT_DEPTH) == 0)
+        return LF_OK;
+    memcpy(s->T, s->w4, bytes);
     return lf_log(log, LF_DISCARD, "step of h = %g s at I = %g A: the implicit solve did not "
-                  "converge (thermal runaway?); state left at the start of the step", h, I);
+                  "converge (thermal runaway: the field passes %g K); state left at the start of "
+                  "the step", h, I, TA_T_LIMIT);
 }
 
 /* Composite Simpson over m >= 2 intervals (3/8 rule on the last three when m is odd). */
