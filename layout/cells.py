@@ -111,8 +111,8 @@ def tooth_profile(t: P.ToothParams, u0: float, u1: float, a: float, y_tip: float
             return [(x, y_root), (x + r, y_root), (x + r + tr, y_tip), (x + r + tr + f, y_tip)]
         if direction < 0:
             return [(x, y_root), (x + r, y_root), (x + r, y_tip), (x + r + f, y_tip)]
-        # reverse: slope up first, then tip flat, vertical down, root flat
-        return [(x, y_root), (x + tr, y_tip), (x + tr + f, y_tip), (x + tr + f, y_root)]
+        # reverse (mirror of forward): root flat, slope up, tip flat, vertical face down
+        return [(x, y_root), (x + r, y_root), (x + r + tr, y_tip), (x + r + tr + f, y_tip)]
 
     pitch = t.pitch
     k = math.ceil((u0 - a) / pitch - 1e-9)
@@ -124,7 +124,11 @@ def tooth_profile(t: P.ToothParams, u0: float, u1: float, a: float, y_tip: float
     if not pts:
         return []
     end = x
-    return [(pts[0][0], y_tip)] + pts + [(end, y_root), (end, y_tip)]
+    if abs(pts[-1][0] - end) < 1e-9:          # the period already ends on the tip line
+        return [(pts[0][0], y_tip)] + pts
+    # the last slope ends on a root flat before the face back up (no acute notch)
+    r = t.tip_flat
+    return [(pts[0][0], y_tip)] + pts + [(end, y_root), (end + r, y_root), (end + r, y_tip)]
 
 
 def slider(p: P.SliderParams, refs: tuple = ()) -> Cell:
@@ -212,7 +216,7 @@ def slider_refs(m: P.MotorParams) -> tuple:
         if d < 0:
             refs.append(xs + teeth_start(m.actuator) + t.travel - 2 * t.tip_flat)
         else:  # mirror of the forward phase about the set centre
-            refs.append(xs - teeth_start(m.actuator) - t.travel + 2 * t.tip_flat - t.pitch)
+            refs.append(xs - teeth_start(m.actuator) - t.travel + t.tip_flat - t.pitch)
     return tuple(refs)
 
 
@@ -375,10 +379,12 @@ def die(dev: P.DeviceParams) -> Cell:
     outer = d.size / 2 - d.dicing_lane
     fi = frame_inner(d)
     for layer in ("L1", "L2", "L3", "L4"):
-        c.rect(layer, -outer, -outer, outer, -fi)
-        c.rect(layer, -outer, fi, outer, outer)
-        c.rect(layer, -outer, -fi - 1.0, -fi, fi + 1.0)
-        c.rect(layer, fi, -fi - 1.0, outer, fi + 1.0)
+        e = d.frame_width / 4 if layer == "L3" else 0.0   # L3 ring inside the L2/L4 rings
+        o, i = outer - e, fi + e
+        c.rect(layer, -o, -o, o, -i)
+        c.rect(layer, -o, i, o, o)
+        c.rect(layer, -o, -i - 1.0, -i, i + 1.0)
+        c.rect(layer, i, -i - 1.0, o, i + 1.0)
     for (lower, upper), xy in mark_positions(d):
         c.place(alignment_mark(lower, upper, d), xy)
     if d.label:
