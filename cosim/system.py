@@ -1,13 +1,13 @@
 """The verification system: drive, 3 x 4 thermal actuator sets, 3 linear motors, the manipulator.
 
 Components (in Gauss-Seidel order):
-    Drive                      trajectory -> per motor i and set k the current I, the commands
+    Drive_<i>   (i = 1..3)     Drive of motor i: trajectory -> IK -> the four set currents I_k
     TA_<i>_<k>  (i = 1..3, k = 1..4)   ThermalActuator, the k-th actuator set of motor i
     LM_<i>                     LinearMotor of limb i
     Manipulator                the 3-PRRRR mechanism
 
 Connections, per limb i and set k:
-    Drive.<current i,k>   -> TA_i_k.I
+    Drive_i.I_k           -> TA_i_k.I
     TA_i_k.d_free         -> LM_i.d_free_k        TA_i_k.F_blocked -> LM_i.F_blocked_k
     LM_i.d_k              -> TA_i_k.d             (the yoke displacement the motor imposes)
     LM_i.x                -> Manipulator.P_i      P_i = P0 - x (LinearTransformation -1, P0)
@@ -23,7 +23,7 @@ F_load = F_i (positive opposes forward motion), no transformation.
 """
 from __future__ import annotations
 
-import re
+from pathlib import Path
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -34,6 +34,10 @@ from .ssp import Component, Connection, Connector, System
 LIMBS = (1, 2, 3)
 SETS = (1, 2, 3, 4)
 MODEL_FILES = {m: f"resources/{m}.fmu" for m in ("Drive", "ThermalActuator", "LinearMotor", "Manipulator")}
+
+
+def drive_name(i: int) -> str:
+    return f"Drive_{i}"
 
 
 def ta_name(i: int, k: int) -> str:
@@ -55,8 +59,8 @@ def _find(names: list[str], candidates: list[str], what: str, model: str) -> str
 @dataclass
 class Ports:
     """The variable names the system uses, resolved from the FMUs' model descriptions."""
-    drive_current: dict = field(default_factory=dict)     # (i, k) -> Drive output
-    drive_x_cmd: dict = field(default_factory=dict)       # i -> Drive output (slider command)
+    drive_current: dict = field(default_factory=dict)     # (i, k) -> output of Drive_i
+    drive_x_cmd: dict = field(default_factory=dict)       # i -> output of Drive_i (slider command)
     drive_Q_cmd: tuple = ()                               # (X_cmd, Y_cmd, Z_cmd) or ()
     lm_d_free: dict = field(default_factory=dict)         # k -> LinearMotor input
     lm_F_blocked: dict = field(default_factory=dict)
@@ -77,14 +81,17 @@ def resolve_ports(mds: dict[str, Any]) -> Ports:
 
     p = Ports()
     d_out = names("Drive", "output")
+    for k in SETS:
+        name = _find(d_out, [f"I_{k}", f"I{k}"], f"current output of set {k}", "Drive")
+        for i in LIMBS:
+            p.drive_current[(i, k)] = name
+    cmd = next((c for c in ("x_cmd", "s_cmd") if c in d_out), None)
     for i in LIMBS:
-        for k in SETS:
-            p.drive_current[(i, k)] = _find(d_out, [f"I_{i}_{k}", f"I{i}_{k}", f"I_{i}{k}", f"m{i}_I_{k}",
-                                                     f"I{i}{k}"], f"current of motor {i} set {k}", "Drive")
-        p.drive_x_cmd[i] = next((c for c in (f"x_cmd_{i}", f"x_cmd{i}", f"s_cmd_{i}", f"P_cmd_{i}")
-                                 if c in d_out), None)
-    if all(c in d_out for c in ("X_cmd", "Y_cmd", "Z_cmd")):
-        p.drive_Q_cmd = ("X_cmd", "Y_cmd", "Z_cmd")
+        p.drive_x_cmd[i] = cmd
+    for trio in (("X_cmd", "Y_cmd", "Z_cmd"), ("X", "Y", "Z")):
+        if all(c in d_out for c in trio):
+            p.drive_Q_cmd = trio
+            break
     lm_in, lm_out = names("LinearMotor", "input"), names("LinearMotor", "output")
     for k in SETS:
         p.lm_d_free[k] = _find(lm_in, [f"d_free_{k}", f"d_free{k}"], f"input d_free of set {k}", "LinearMotor")
@@ -112,9 +119,11 @@ def _connectors(md) -> list[Connector]:
 
 
 def build_system(name: str, mds: dict[str, Any], params: dict[str, dict[str, Any]],
-                 P0: float, stop_time: float, step_size: float) -> tuple[System, Ports]:
+                 P0: float, stop_time: float, step_size: float,
+                 per_instance: dict[str, dict[str, Any]] | None = None) -> tuple[System, Ports]:
     """The SSP system of one design. `params` are the as-fabricated values per model (only the
-    model's declared parameters are bound); `P0` the flat-pose slider position (limb length)."""
+    model's declared parameters are bound); `per_instance` adds values per component (e.g. the
+    limb of each drive); `P0` the flat-pose slider position (limb length)."""
     ports = resolve_ports(mds)
     declared = {m: {v.name: v for v in md.modelVariables if v.causality == "parameter"}
                 for m, md in mds.items()}
@@ -136,7 +145,9 @@ def build_system(name: str, mds: dict[str, Any], params: dict[str, dict[str, Any
 
     system = System(name=name, stop_time=float(stop_time), step_size=float(step_size),
                     description="ligafab verification system: drive, thermal actuators, linear motors, manipulator")
-    system.components.append(Component("Drive", MODEL_FILES["Drive"], _connectors(mds["Drive"]), bound("Drive")))
+    for i in LIMBS:
+        system.components.append(Component(drive_name(i), MODEL_FILES["Drive"], _connectors(mds["Drive"]),
+                                           bound("Drive")))
     ta_params = bound("ThermalActuator")
     for i in LIMBS:
         for k in SETS:
@@ -152,13 +163,21 @@ def build_system(name: str, mds: dict[str, Any], params: dict[str, dict[str, Any
     for i in LIMBS:
         for k in SETS:
             ta = ta_name(i, k)
-            C.append(Connection("Drive", ports.drive_current[(i, k)], ta, "I"))
+            C.append(Connection(drive_name(i), ports.drive_current[(i, k)], ta, "I"))
             C.append(Connection(ta, "d_free", lm_name(i), ports.lm_d_free[k]))
             C.append(Connection(ta, "F_blocked", lm_name(i), ports.lm_F_blocked[k]))
             C.append(Connection(lm_name(i), ports.lm_d[k], ta, "d"))
         C.append(Connection(lm_name(i), ports.lm_x, "Manipulator", ports.mp_P[i],
                             factor=-1.0, offset=float(P0)))
         C.append(Connection("Manipulator", ports.mp_F[i], lm_name(i), ports.lm_F_load))
+    for name, values in (per_instance or {}).items():
+        comp = system.component(name)
+        model = Path(comp.source).stem
+        for k, v in values.items():
+            var = declared[model].get(k)
+            if var is None:
+                raise LigafabError(f"{model} has no parameter {k!r} (for component {name})")
+            comp.parameters[k] = int(v) if var.type == "Integer" else bool(v) if var.type == "Boolean" else float(v)
     return system, ports
 
 
@@ -178,6 +197,6 @@ def expected_variables(ports: Ports) -> dict[str, dict[str, str]]:
     for i in LIMBS:
         exp["Manipulator"][ports.mp_P[i]] = "input"
         exp["Manipulator"][ports.mp_F[i]] = "output"
-        for k in SETS:
-            exp["Drive"][ports.drive_current[(i, k)]] = "output"
+    for k in SETS:
+        exp["Drive"][ports.drive_current[(1, k)]] = "output"
     return exp

@@ -34,13 +34,15 @@ from ligafab.errors import LigafabError
 
 from . import asfab as asfab_mod
 from . import targets as T
-from .system import LIMBS, MODEL_FILES, SETS, build_system, expected_variables, lm_name, ta_name
+from .system import (LIMBS, MODEL_FILES, SETS, build_system, drive_name, expected_variables, lm_name,
+                     ta_name)
 
 REPORT_FORMAT = "ligafab.verify/1"
 DEFAULT_STEP = 1e-3          # s, communication step of the verification run
 SETTLE_TIME = 0.3            # s simulated after the last waypoint so the last cycle completes
 WORKSPACE_SAMPLES = 200_000
 WORKSPACE_SEED = 20261213
+SIDES_PER_SET = 2            # a set = two inversely symmetric actuators, one ThermalActuator each side
 MODELS = ("Drive", "ThermalActuator", "LinearMotor", "Manipulator")
 
 
@@ -213,6 +215,7 @@ def static_actuator(design, af) -> dict:
                        F_blocked=float(r.F_blocked), P=float(r.P), V=float(r.V), runaway=False)
         except ValueError as exc:
             out.update(runaway=True, message=str(exc))
+        out["contact_current"] = contact_current(vb, float(design.motor.engagement_gap), I)
         try:
             out["current_for_limit"] = float(thermal.current_for_temperature(
                 vb, float(design.targets.beam_temperature)))
@@ -221,6 +224,30 @@ def static_actuator(design, af) -> dict:
             out["current_for_limit_message"] = str(exc)
     out["warnings"] = sorted({str(w.message) for w in caught})
     return out
+
+
+def contact_current(vb, gap: float, I_max: float) -> float | None:
+    """Current at which the free yoke displacement reaches the engagement gap (first contact of
+    the impactor with the teeth: I_c of the drive, Vc of ch. 5.2): bisection on the steady state."""
+    from ligafab.fmus import thermal
+
+    def d_free(I):
+        try:
+            return float(thermal.steady(vb, I).d_free)
+        except ValueError:
+            return math.inf          # runaway: beyond any gap
+    lo, hi = 0.0, float(I_max)
+    if d_free(hi) < gap:
+        return None
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        if d_free(mid) < gap:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo < 1e-9 * I_max:
+            break
+    return 0.5 * (lo + hi)
 
 
 # ------------------------------------------------------------------------------- the run
@@ -296,27 +323,33 @@ def evaluate_targets(design, res, ports, static: dict, ws, pts, reach, af, stop_
     out.append(T.upper("beam_temperature", tg.beam_temperature, float(T_all[n, c]), "K",
                        "peak V-beam temperature", f"(motor {i_lim} set {k_set}, t = {t[n]:.3g} s)",
                        _thermal_hint(static, af, design)))
-    # --- power
-    P_sets = {(i, k): res[f"{ta_name(i, k)}.P"] for i in LIMBS for k in SETS}
+    # --- power: each ThermalActuator instance is one side of a set; both sides of a set carry
+    # the set's current in series (the LinearMotor's "wired as one"), so a set draws 2 P at 2 V
+    P_sets = {(i, k): SIDES_PER_SET * res[f"{ta_name(i, k)}.P"] for i in LIMBS for k in SETS}
     P_total = sum(P_sets.values())
     limit_total = min(tg.power_total, design.supply.power_max) if design.supply else tg.power_total
     n = int(np.argmax(P_total))
     out.append(T.upper("power_total", limit_total, float(P_total[n]), "W", "total actuation power",
-                       f"(t = {t[n]:.3g} s)", "the supply cannot deliver it"))
+                       f"(t = {t[n]:.3g} s, all 12 sets, both sides)", "the supply cannot deliver it"))
     P_motor = np.column_stack([sum(P_sets[(i, k)] for k in SETS) for i in LIMBS])
     n, j = np.unravel_index(int(np.argmax(P_motor)), P_motor.shape)
     out.append(T.upper("power_per_motor", tg.power_per_motor, float(P_motor[n, j]), "W",
                        "power of one motor", f"(motor {j + 1}, t = {t[n]:.3g} s)",
                        "the motor's drive channel is overloaded"))
     if design.supply:
-        V_all = np.column_stack([res[f"{ta_name(i, k)}.V"] for i in LIMBS for k in SETS])
-        out.append(T.upper("supply_voltage", design.supply.voltage_max, float(V_all.max()), "V",
-                           "highest actuator-set voltage", "", "the supply cannot drive the sets"))
-        I_all = np.column_stack([res[f"Drive.{ports.drive_current[(i, k)]}"] for i in LIMBS for k in SETS])
-        I_tot = np.abs(I_all).sum(axis=1)
-        n = int(np.argmax(I_tot))
-        out.append(T.upper("supply_current", design.supply.current_max, float(I_tot[n]), "A",
-                           "total drive current", f"(t = {t[n]:.3g} s)", "the supply's current limit"))
+        V_all = np.column_stack([SIDES_PER_SET * res[f"{ta_name(i, k)}.V"] for i in LIMBS for k in SETS])
+        n, c = np.unravel_index(int(np.argmax(V_all)), V_all.shape)
+        out.append(T.upper("supply_voltage", design.supply.voltage_max, float(V_all[n, c]), "V",
+                           "highest voltage across one actuator set (both sides)",
+                           f"(motor {LIMBS[c // len(SETS)]} set {SETS[c % len(SETS)]})",
+                           "the supply cannot drive the set"))
+        I_all = np.column_stack([res[f"{drive_name(i)}.{ports.drive_current[(i, k)]}"]
+                                 for i in LIMBS for k in SETS])
+        n, c = np.unravel_index(int(np.argmax(np.abs(I_all))), I_all.shape)
+        out.append(T.upper("supply_current", design.supply.current_max, float(abs(I_all[n, c])), "A",
+                           "highest drive current of one actuator set (ch. 4.3: n_pairs x pair current)",
+                           f"(motor {LIMBS[c // len(SETS)]} set {SETS[c % len(SETS)]})",
+                           "above the supply's current limit"))
     # --- workspace and named points
     out.append(T.lower("workspace_pi", tg.workspace_pi, ws.pi, "1", "workspace performance index (eq 4.2)",
                        f"({ws.n_in} of {ws.n} Monte Carlo samples inside the limits)",
@@ -457,13 +490,20 @@ def prepare(stage: Stage, work: Path, step: float | None = None,
     stage.af = af
 
     tic = time.perf_counter()
-    fmu_paths = {}
-    for model in MODELS:
-        if model in fmu_overrides:
-            fmu_paths[model] = Path(fmu_overrides[model])
-        else:
-            fmu_paths[model] = cached_fmu(model, af.parameters.get(model, {}))
+    ours = {model: cached_fmu(model, af.parameters.get(model, {})) for model in MODELS}
     stage.timings["fmus"] = time.perf_counter() - tic
+    fmu_paths = dict(ours)
+    if fmu_overrides:
+        # a user's FMU in place of ours must offer the variables the system connects
+        from .fmucheck import check_fmu
+        from .system import resolve_ports
+        need = expected_variables(resolve_ports({m: read_model_description(str(p)) for m, p in ours.items()}))
+        for model, path in fmu_overrides.items():
+            if model not in MODELS:
+                raise LigafabError(f"unknown model {model!r} for a user FMU (allowed: {', '.join(MODELS)})")
+            check_fmu(path, expected=need[model])
+            fmu_paths[model] = Path(path)
+            stage.notes.append(f"user FMU for {model}: {path}")
     mds = {m: read_model_description(str(p)) for m, p in fmu_paths.items()}
     h = float(step or DEFAULT_STEP)
     stop_path = float(sum(design.trajectory.durations))
@@ -519,10 +559,11 @@ def _run_in(stage: Stage, work: Path, step, progress, fmu_overrides, ecos, log, 
     xs = np.column_stack([res[f"{lm_name(i)}.{ports.lm_x}"] for i in LIMBS])
     x_cmd = None
     if all(ports.drive_x_cmd.get(i) for i in LIMBS):
-        x_cmd = np.column_stack([res[f"Drive.{ports.drive_x_cmd[i]}"] for i in LIMBS])
+        x_cmd = np.column_stack([res[f"{drive_name(i)}.{ports.drive_x_cmd[i]}"] for i in LIMBS])
     plots["sliders"] = R.plot_sliders(res.time, xs, x_cmd, work / "sliders.png")
     Q = np.column_stack([res["Manipulator.X"], res["Manipulator.Y"], res["Manipulator.Z"]])
-    Q_cmd = (np.column_stack([res[f"Drive.{n}"] for n in ports.drive_Q_cmd]) if ports.drive_Q_cmd else None)
+    Q_cmd = (np.column_stack([res[f"{drive_name(1)}.{n}"] for n in ports.drive_Q_cmd])
+             if ports.drive_Q_cmd else None)
     plots["platform path"] = R.plot_path(Q, Q_cmd, design.trajectory.waypoints, work / "path.png")
     plots["workspace"] = R.plot_workspace(ws.points, pts, reach, work / "workspace.png", ws.pi)
 

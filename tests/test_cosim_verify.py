@@ -1,0 +1,154 @@
+"""`ligafab verify` end to end: default passes, thesis-4.3 fails for the thermal reason, the 3.6.2
+symmetry, Ecos on the same SSP, step halving, atomic outputs, user FMU checks."""
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ligafab.cosim import verify
+from ligafab.process import recipes
+
+REPO = Path(__file__).resolve().parents[1]
+THESIS = REPO / "recipes" / "designs" / "thesis-4.3.yaml"
+
+
+@pytest.fixture(scope="module")
+def default_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("default") / "out"
+    report = verify.run(None, out, progress=False)
+    return report, out
+
+
+def _targets(report):
+    return {t["name"]: t for t in report["targets"]}
+
+
+def test_default_design_passes(default_run):
+    report, out = default_run
+    failed = [(t["name"], t["reason"]) for t in report["targets"] if not t["pass"]]
+    assert report["verdict"] == "pass", failed
+    for name in ("report.json", "report.html", "traces.csv", "system.ssp", "forces.png",
+                 "temperatures.png", "sliders.png", "path.png", "workspace.png"):
+        assert (out / name).exists(), name
+    on_disk = json.loads((out / "report.json").read_text())
+    assert on_disk["verdict"] == "pass"
+    names = {t["name"] for t in on_disk["targets"]}
+    assert {"tracking_error", "force_margin", "beam_temperature", "power_total", "power_per_motor",
+            "workspace_pi", "reachable_points", "slider_travel"} <= names
+    for t in on_disk["targets"]:
+        assert set(t) >= {"name", "required", "achieved", "margin", "pass", "reason"}
+    html = (out / "report.html").read_text()
+    assert html.count("data:image/png;base64,") >= 5
+    sources = {p["source"] for p in on_disk["provenance"]["parameters"]}
+    assert any(s.startswith("plan: L2") for s in sources)
+    assert all(len(v) == 64 for v in on_disk["provenance"]["sha256"].values())
+
+
+def test_thesis_design_fails_on_the_beam_temperature(tmp_path):
+    report = verify.run(THESIS, tmp_path / "thesis", progress=False)
+    assert report["verdict"] == "fail"
+    t = _targets(report)
+    temp = t["beam_temperature"]
+    assert not temp["pass"]
+    # far above the 600 K limit: the 20 um beam over a 10 um gap runs away at 0.485 A
+    assert temp["achieved"] is None or temp["achieved"] > 900
+    assert "20 um thick" in temp["reason"] and "10 um air gap" in temp["reason"]
+    assert "40 um" in temp["reason"]
+    assert report["static_actuator"]["runaway"] is True
+
+
+def _design_variant(tmp_path: Path, waypoints: str, durations: str) -> Path:
+    text = (REPO / "recipes" / "designs" / "micromanipulator.yaml").read_text()
+    text = re.sub(r"(?m)^  waypoints: .*$", f"  waypoints: {waypoints}", text)
+    text = re.sub(r"(?m)^  durations: .*$", f"  durations: {durations}", text)
+    text = re.sub(r"(?m)^  reachable_points: .*$", f"  reachable_points: {waypoints}", text)
+    path = tmp_path / "variant.yaml"
+    path.write_text(text)   # the process name resolves to the shipped recipe
+    return path
+
+
+def test_vertical_segment_keeps_the_three_slider_forces_equal(tmp_path):
+    """Section 3.6.2: on the Z axis the limbs are symmetric (phi = 90/210/330 deg), so the three
+    sliders need the same force at every instant."""
+    path = _design_variant(tmp_path, "[[0 um, 0 um, 200 um], [0 um, 0 um, 500 um]]", "[3 s]")
+    report = verify.run(path, tmp_path / "out", progress=False)
+    res = report["_result"]
+    F = np.column_stack([res[f"Manipulator.F{i}"] for i in (1, 2, 3)])
+    scale = np.abs(F).max()
+    assert scale > 1e-3  # about 2 mN (2.116 mN held at Q1)
+    assert np.abs(F - F.mean(axis=1, keepdims=True)).max() < 0.01 * scale
+    X, Y = res["Manipulator.X"], res["Manipulator.Y"]
+    assert np.abs(X).max() < 1e-6 and np.abs(Y).max() < 1e-6
+
+
+def test_step_halving_changes_the_figures_by_less_than_one_percent(default_run, tmp_path):
+    report, _ = default_run
+    half = verify.run(None, tmp_path / "half", step=report["simulation"]["step_size"] / 2,
+                      progress=False)
+    a, b = _targets(report), _targets(half)
+    assert half["verdict"] == report["verdict"]
+    for name in ("force_margin", "beam_temperature", "power_total", "power_per_motor", "slider_travel"):
+        x, y = a[name]["achieved"], b[name]["achieved"]
+        assert abs(x - y) <= 0.01 * abs(x), (name, x, y)
+    # the tracking error is a few um at most: compare on the tolerance scale
+    assert abs(a["tracking_error"]["achieved"] - b["tracking_error"]["achieved"]) <= \
+        0.01 * a["tracking_error"]["required"]
+
+
+def test_ecos_agrees_with_the_master_within_the_coupling_error(default_run, tmp_path):
+    from ligafab.cosim.ecos import run_ecos
+    from ligafab.cosim.master import simulate
+    _, out = default_run
+    ssp = out / "system.ssp"
+    sig = ["Manipulator.Z", "LM_1.x", "LM_2.x", "TA_1_1.T_max", "TA_2_2.T_max"]
+    stop = 1.5
+    ecos = run_ecos(ssp, sig, stop_time=stop)
+    gs = simulate(ssp, stop_time=stop, record=sig)
+    jac = simulate(ssp, stop_time=stop, record=sig, algorithm="jacobi")
+    h = gs.step_size
+    gs2 = simulate(ssp, stop_time=stop, record=sig, step_size=h / 2)
+    for name in sig:
+        e, g, j = ecos[name], gs[name], jac[name]
+        g2 = gs2[name][::2]
+        n = min(len(e), len(g), len(g2))
+        coupling = np.abs(g[:n] - g2[:n]).max()          # error estimate of the step h
+        scale = np.abs(g).max()
+        # Ecos couples like our Jacobi mode: the same traces (CSV has 6 digits)
+        assert np.abs(e[:n] - j[:n]).max() <= 1e-5 * scale + 1e-12, name
+        # and differs from our Gauss-Seidel by no more than the coupling error of the step
+        assert np.abs(e[:n] - g[:n]).max() <= 3 * coupling + 1e-5 * scale + 1e-12, name
+
+
+def test_killed_run_leaves_the_previous_report(default_run, tmp_path, monkeypatch):
+    out = tmp_path / "atomic"
+    out.mkdir()
+    (out / "report.json").write_text('{"verdict": "previous"}')
+    from ligafab.cosim import master
+
+    def boom(self, *a, **k):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(master.Master, "run", boom)
+    with pytest.raises(KeyboardInterrupt):
+        verify.run(None, out, progress=False)
+    assert json.loads((out / "report.json").read_text()) == {"verdict": "previous"}
+    assert [p.name for p in tmp_path.iterdir()] == ["atomic"]   # no temporary folder left
+
+
+def test_user_fmu_with_the_wrong_variables_is_rejected(tmp_path):
+    from test_cosim_master import build_test_fmu
+    from ligafab.errors import LigafabError
+    fmu = build_test_fmu(tmp_path / "Fake.fmu")
+    with pytest.raises(LigafabError, match="not the expected model"):
+        verify.run(None, tmp_path / "out", progress=False, fmu_overrides={"LinearMotor": fmu})
+    assert not (tmp_path / "out").exists()
+
+
+def test_cli_exit_codes(tmp_path, default_run):
+    from ligafab.cosim.cli import main
+    assert main(["verify", str(THESIS), "--out", str(tmp_path / "t"), "--quiet", "--no-progress"]) == 1
+    assert main(["verify", str(tmp_path / "missing.yaml"), "--out", str(tmp_path / "m"), "--quiet"]) == 2
