@@ -435,6 +435,8 @@ static inline int ws_inside(const ws_test *w, double X, double Y, double Z)
     return 1;
 }
 
+#define WS_BLOCK 256
+
 /* A box that contains every point satisfying the limits (see MP_BOX_TIGHT). */
 static void tight_box(const mp_geom *g, const mp_limits *l, double box[6])
 {
@@ -515,17 +517,38 @@ lf_status mp_workspace(const mp_mech *mech, const mp_limits *lim, uint64_t n, ui
     if (dx > 0 && dy > 0 && dz > 0) {
         vbox = dx * dy * dz;
         rng_seed(&rng, seed);
-        for (k = 0; k < n; k++) {
-            const double X = box[0] + dx * rng_uniform(&rng);
-            const double Y = box[2] + dy * rng_uniform(&rng);
-            const double Z = box[4] + dz * rng_uniform(&rng);
-            if (ws_inside(&w, X, Y, Z)) {
-                n_in++;
-                if (points && stored < max_points) {
-                    points[3 * stored] = X;
-                    points[3 * stored + 1] = Y;
-                    points[3 * stored + 2] = Z;
-                    stored++;
+        /* blocks of WS_BLOCK samples: a branch-free pre-filter (box and theta2 limits, linear)
+         * collects the candidates, the full test runs on those; the samples are drawn and kept in
+         * the same order as a plain loop, so the result does not depend on the blocking */
+        for (k = 0; k < n; k += WS_BLOCK) {
+            double bx[WS_BLOCK], by[WS_BLOCK], bz[WS_BLOCK];
+            unsigned idx[WS_BLOCK];
+            const unsigned nb = (unsigned)(n - k < WS_BLOCK ? n - k : WS_BLOCK);
+            unsigned j, cnt = 0;
+            for (j = 0; j < nb; j++) {
+                const double X = box[0] + dx * rng_uniform(&rng);
+                const double Y = box[2] + dy * rng_uniform(&rng);
+                const double Z = box[4] + dz * rng_uniform(&rng);
+                const double v0 = X * w.s[0] - Y * w.c[0], v1 = X * w.s[1] - Y * w.c[1];
+                const double v2 = X * w.s[2] - Y * w.c[2];
+                const int m = (X >= w.box[0]) & (X <= w.box[1]) & (Y >= w.box[2]) & (Y <= w.box[3])
+                              & (Z >= w.box[4]) & (Z <= w.box[5])
+                              & (v0 >= w.v_lo) & (v0 <= w.v_hi) & (v1 >= w.v_lo) & (v1 <= w.v_hi)
+                              & (v2 >= w.v_lo) & (v2 <= w.v_hi);
+                bx[j] = X; by[j] = Y; bz[j] = Z;
+                idx[cnt] = j;
+                cnt += (unsigned)m;
+            }
+            for (j = 0; j < cnt; j++) {
+                const unsigned q = idx[j];
+                if (ws_inside(&w, bx[q], by[q], bz[q])) {
+                    n_in++;
+                    if (points && stored < max_points) {
+                        points[3 * stored] = bx[q];
+                        points[3 * stored + 1] = by[q];
+                        points[3 * stored + 2] = bz[q];
+                        stored++;
+                    }
                 }
             }
         }
