@@ -1,0 +1,106 @@
+/*
+ * core.h - the linear-motor drive (dissertation ch. 5.2, figs 5.2-5.7, eqs 5.1-5.7; trajectory of
+ * ch. 3.6.2): required platform trajectory -> inverse kinematics -> commanded slider position ->
+ * the triangular actuation currents of the four actuator sets of one motor.
+ *
+ * Mapping of the thesis's voltages to currents: the thesis drives each set with a triangular
+ * voltage and defines Vm (impactor at the tooth root) and Vc (first contact). The timing of
+ * eqs 5.1-5.7 only uses the instants at which a linear ramp crosses those two levels, so it holds
+ * unchanged for a linear current ramp: the drive outputs triangular currents with I_m (current at
+ * which the set reaches the tooth root under the load) in place of Vm, I_c (current at first
+ * contact) in place of Vc and the current slope in place of s. (A set of resistance R driven by a
+ * voltage V carries I = V/R; the thesis's signal is the same triangle divided by R.)
+ *
+ * Cycle phase. With f = v / t (the drive frequency, ch. 5.2.2) the number of cycles run is the
+ * commanded slider travel over the tooth travel: psi = (x_cmd - x_cmd(0)) / t. Generating the
+ * signals as functions of psi gives the frequency v/t at every speed of the trapezoidal profile,
+ * and the partial last cycle (fig 5.8) for free: the signals stop at the fraction of a cycle the
+ * last part of the travel needs and are held there (the locking state: the set that carried the
+ * slider keeps its current). At psi = 0 sets 2 and 4 are seated (I_m) and sets 1 and 3 at first
+ * contact (I_c), which is the LinearMotor's default phases with x0 = x_cmd(0).
+ *
+ * Base triangle R(u), u = psi mod 1: rises 0 -> I_m over the duty D, falls back over 1 - D.
+ * Ideal case (eqs 5.1-5.7 with equal sets): D = I_m / (2 (I_m - I_c)), phase 180 deg, c = I_c/I_m:
+ *   I_1 = R(psi + c D)          I_2 = R(psi + c D + 1/2)     (forward drivers, fig 5.4)
+ *   I_3 = R(c D - psi)          I_4 = R(D - psi)             (reverse drivers, fig 5.3)
+ * The reverse sets' signals are the forward ones reversed in time (fig 5.2); running psi backward
+ * reverses every signal, so the same four functions give the backward sequence of fig 5.3
+ * (3, 4 push, 1, 2 provide the lock motion) and the forward sequence with four pairs of fig 5.4
+ * (1, 2 push, 3, 4 lock), and they are continuous through a change of direction.
+ */
+#ifndef DR_CORE_H
+#define DR_CORE_H
+
+#include <stddef.h>
+
+#include "lf_model.h"
+#include "../manipulator/core.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define DR_MAX_WAYPOINTS 8
+
+/* Sequences (which sets are driven in which direction). */
+enum {
+    DR_SEQ_TWO_PAIRS = 0,      /* forward: sets 1, 2; backward: sets 3, 4; the others at 0 A */
+    DR_SEQ_FOUR_PAIRS = 1,     /* all four sets in both directions (figs 5.3 and 5.4) */
+    DR_SEQ_FOUR_BACKWARD = 2   /* forward with 1, 2 only; backward with all four (ch. 5.2.1) */
+};
+
+typedef struct dr_params {
+    int n_waypoints;                    /* 1 .. DR_MAX_WAYPOINTS */
+    double waypoints[3 * DR_MAX_WAYPOINTS]; /* platform points X, Y, Z (m), row-major */
+    double durations[DR_MAX_WAYPOINTS - 1]; /* segment times (s) */
+    double accel;                       /* trapezoid acceleration (m/s^2) */
+    mp_mech mech;                       /* manipulator (only the geometry enters the IK) */
+    int limb;                           /* 1 .. 3 */
+    double tooth;                       /* tooth travel t (m) */
+    double I_m, I_c;                    /* current at the tooth root / at first contact (A) */
+    int sequence;                       /* DR_SEQ_* */
+} dr_params;
+
+/* Columns of one output row. */
+enum {
+    DR_OUT_I1 = 0,      /* I_1 .. I_4 (A) */
+    DR_OUT_X_CMD = 4,   /* commanded slider position: inward displacement s = P0 - P_limb (m) */
+    DR_OUT_V_CMD,       /* its rate (m/s) */
+    DR_OUT_X, DR_OUT_Y, DR_OUT_Z,  /* commanded platform position (m) */
+    DR_OUT_DIRECTION,   /* +1 forward, -1 backward, 0 holding */
+    DR_OUT_F_DRIVE,     /* drive frequency |v_cmd| / t (Hz) */
+    DR_OUT_PSI,         /* cycles run since t = 0 */
+    DR_NOUT
+};
+
+/* Eqs 5.1-5.7: two adjacent sets of one direction with levels (Vm1, Vc1, slope s1) and
+ * (Vm2, Vc2, s2): duty cycles of both signals, phase of signal 2 (deg) and the period AD (s).
+ * Any of the outputs may be NULL. LF_ERROR when a level or slope is not positive/finite or the
+ * signals cannot be built (CD < 0 in eq 5.5: signal 1 would have to restart before it ends). */
+lf_status dr_duty_phase(double Vm1, double Vc1, double s1, double Vm2, double Vc2, double s2,
+                        double *duty1, double *duty2, double *phase2_deg, double *period,
+                        const lf_logger *log);
+
+/* The ideal case (equal sets): duty = I_m / (2 (I_m - I_c)), phase 180 deg; needs I_m >= 2 I_c. */
+lf_status dr_ideal(double I_m, double I_c, double *duty, double *phase_deg, const lf_logger *log);
+
+/* Drive frequency f = |v| / t (ch. 5.2.2). */
+double dr_frequency(double v, double tooth);
+
+/* The four set currents at cycle phase psi (see the header comment); dir is the direction of the
+ * motion (+1 / -1; 0 is treated as +1) for the sequence choice. */
+void dr_currents(double psi, double I_m, double I_c, int sequence, int dir, double I[4]);
+
+/* Validate parameters (LF_ERROR naming the parameter). */
+lf_status dr_check(const dr_params *p, const lf_logger *log);
+
+/* Outputs at n times t (n x DR_NOUT). *last_dir carries the direction of the last motion between
+ * calls (initialise to +1); times are processed in the order given. */
+lf_status dr_evaluate(const dr_params *p, size_t n, const double *t, double *out, int *last_dir,
+                      const lf_logger *log);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* DR_CORE_H */

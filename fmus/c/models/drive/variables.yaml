@@ -1,0 +1,72 @@
+model: Drive
+description: >-
+  Linear-motor drive (dissertation ch. 5.2, eqs 5.1-5.7, figs 5.2-5.8): the required platform
+  trajectory (waypoints with trapezoidal speed, ch. 3.6.2), the manipulator's inverse kinematics to
+  the commanded slider position of one limb, and the triangular actuation currents of the motor's
+  four actuator sets (frequency velocity / tooth travel, partial last cycle, forward, backward and
+  locking sequences). Outputs are functions of time only.
+cores: [drive, manipulator]
+default_experiment: {start: 0, stop: 7.8, step: 1.0e-4}
+variables:
+  - {name: n_waypoints, type: Integer, causality: parameter, variability: fixed, start: 4, description: "number of waypoints used (1 .. 8)"}
+  - {name: wp1_x, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 1 X"}
+  - {name: wp1_y, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 1 Y"}
+  - {name: wp1_z, type: Real, causality: parameter, variability: fixed, start: 0.0002, unit: m, description: "platform waypoint 1 Z"}
+  - {name: wp2_x, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 2 X"}
+  - {name: wp2_y, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 2 Y"}
+  - {name: wp2_z, type: Real, causality: parameter, variability: fixed, start: 0.0005, unit: m, description: "platform waypoint 2 Z"}
+  - {name: wp3_x, type: Real, causality: parameter, variability: fixed, start: 0.0001, unit: m, description: "platform waypoint 3 X"}
+  - {name: wp3_y, type: Real, causality: parameter, variability: fixed, start: 0.0001, unit: m, description: "platform waypoint 3 Y"}
+  - {name: wp3_z, type: Real, causality: parameter, variability: fixed, start: 0.0005, unit: m, description: "platform waypoint 3 Z"}
+  - {name: wp4_x, type: Real, causality: parameter, variability: fixed, start: 0.0001, unit: m, description: "platform waypoint 4 X"}
+  - {name: wp4_y, type: Real, causality: parameter, variability: fixed, start: 0.0001, unit: m, description: "platform waypoint 4 Y"}
+  - {name: wp4_z, type: Real, causality: parameter, variability: fixed, start: 0.0002, unit: m, description: "platform waypoint 4 Z"}
+  - {name: wp5_x, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 5 X"}
+  - {name: wp5_y, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 5 Y"}
+  - {name: wp5_z, type: Real, causality: parameter, variability: fixed, start: 0.0002, unit: m, description: "platform waypoint 5 Z"}
+  - {name: wp6_x, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 6 X"}
+  - {name: wp6_y, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 6 Y"}
+  - {name: wp6_z, type: Real, causality: parameter, variability: fixed, start: 0.0002, unit: m, description: "platform waypoint 6 Z"}
+  - {name: wp7_x, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 7 X"}
+  - {name: wp7_y, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 7 Y"}
+  - {name: wp7_z, type: Real, causality: parameter, variability: fixed, start: 0.0002, unit: m, description: "platform waypoint 7 Z"}
+  - {name: wp8_x, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 8 X"}
+  - {name: wp8_y, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 8 Y"}
+  - {name: wp8_z, type: Real, causality: parameter, variability: fixed, start: 0.0002, unit: m, description: "platform waypoint 8 Z"}
+  - {name: dur_1, type: Real, causality: parameter, variability: fixed, start: 3.0, unit: s, description: "duration of the segment from waypoint 1 to 2"}
+  - {name: dur_2, type: Real, causality: parameter, variability: fixed, start: 1.8, unit: s, description: "duration of the segment from waypoint 2 to 3"}
+  - {name: dur_3, type: Real, causality: parameter, variability: fixed, start: 3.0, unit: s, description: "duration of the segment from waypoint 3 to 4"}
+  - {name: dur_4, type: Real, causality: parameter, variability: fixed, start: 1.0, unit: s, description: "duration of the segment from waypoint 4 to 5"}
+  - {name: dur_5, type: Real, causality: parameter, variability: fixed, start: 1.0, unit: s, description: "duration of the segment from waypoint 5 to 6"}
+  - {name: dur_6, type: Real, causality: parameter, variability: fixed, start: 1.0, unit: s, description: "duration of the segment from waypoint 6 to 7"}
+  - {name: dur_7, type: Real, causality: parameter, variability: fixed, start: 1.0, unit: s, description: "duration of the segment from waypoint 7 to 8"}
+  - {name: accel, type: Real, causality: parameter, variability: fixed, start: 3.0e-4, unit: m/s2, description: "acceleration and deceleration of each trapezoidal segment (ch. 3.6.2)"}
+  - {name: L1, type: Real, causality: parameter, variability: fixed, start: 0.000425, unit: m, description: "manipulator first out-of-plane joint beam (table 3.2)"}
+  - {name: L2, type: Real, causality: parameter, variability: fixed, start: 0.0015, unit: m, description: "manipulator in-plane joint beam (table 3.2)"}
+  - {name: L3, type: Real, causality: parameter, variability: fixed, start: 0.000425, unit: m, description: "manipulator second out-of-plane joint beam (table 3.2)"}
+  - {name: Lg, type: Real, causality: parameter, variability: fixed, start: 0.000115, unit: m, description: "manipulator rigid block between joints (table 3.2)"}
+  - {name: Lh, type: Real, causality: parameter, variability: fixed, start: 0.0005055, unit: m, description: "manipulator platform centre to platform edge (table 3.2)"}
+  - {name: a, type: Real, causality: parameter, variability: fixed, start: 3e-05, unit: m, description: "manipulator slider thickness (table 3.2)"}
+  - {name: gamma, type: Real, causality: parameter, variability: fixed, start: 0.85, description: "characteristic radius factor (table 3.2)"}
+  - {name: phi_1, type: Real, causality: parameter, variability: fixed, start: 1.5707963267948966, unit: rad, description: "direction of limb 1 (table 3.2)"}
+  - {name: phi_2, type: Real, causality: parameter, variability: fixed, start: 3.6651914291880923, unit: rad, description: "direction of limb 2 (table 3.2)"}
+  - {name: phi_3, type: Real, causality: parameter, variability: fixed, start: 5.759586531581287, unit: rad, description: "direction of limb 3 (table 3.2)"}
+  - {name: limb, type: Integer, causality: parameter, variability: fixed, start: 1, description: "limb (1 .. 3) whose motor this drive feeds"}
+  - {name: tooth, type: Real, causality: parameter, variability: fixed, start: 2.0e-5, unit: m, description: "tooth travel of the motor (slider advance per drive cycle)"}
+  - {name: I_m, type: Real, causality: parameter, variability: fixed, start: 0.485, unit: A, description: "current at which a set reaches the tooth root under the load (the thesis's Vm; set it from the ThermalActuator)"}
+  - {name: I_c, type: Real, causality: parameter, variability: fixed, start: 0.2, unit: A, description: "current at which a set first contacts the slider (the thesis's Vc); needs I_m >= 2 I_c"}
+  - {name: sequence, type: Integer, causality: parameter, variability: fixed, start: 2, description: "0 two pairs per direction, 1 four pairs both ways (figs 5.3-5.4), 2 four pairs backward only (ch. 5.2.1)"}
+  - {name: I_1, type: Real, causality: output, variability: continuous, unit: A, description: "actuation current of set 1 (forward teeth)"}
+  - {name: I_2, type: Real, causality: output, variability: continuous, unit: A, description: "actuation current of set 2 (forward teeth)"}
+  - {name: I_3, type: Real, causality: output, variability: continuous, unit: A, description: "actuation current of set 3 (reverse teeth)"}
+  - {name: I_4, type: Real, causality: output, variability: continuous, unit: A, description: "actuation current of set 4 (reverse teeth)"}
+  - {name: x_cmd, type: Real, causality: output, variability: continuous, unit: m, description: "commanded slider position (inward displacement s = P0 - P_limb from the inverse kinematics)"}
+  - {name: v_cmd, type: Real, causality: output, variability: continuous, unit: m/s, description: "commanded slider velocity"}
+  - {name: X_cmd, type: Real, causality: output, variability: continuous, unit: m, description: "commanded platform X"}
+  - {name: Y_cmd, type: Real, causality: output, variability: continuous, unit: m, description: "commanded platform Y"}
+  - {name: Z_cmd, type: Real, causality: output, variability: continuous, unit: m, description: "commanded platform Z"}
+  - {name: direction, type: Integer, causality: output, variability: discrete, description: "+1 forward, -1 backward, 0 holding (locking sequence)"}
+  - {name: f_drive, type: Real, causality: output, variability: continuous, unit: Hz, description: "drive frequency |v_cmd| / tooth"}
+  - {name: psi, type: Real, causality: output, variability: continuous, description: "drive cycles run since t = 0 (commanded travel / tooth)"}
+  - {name: duty, type: Real, causality: output, variability: discrete, description: "duty cycle I_m/(2 (I_m - I_c)) (eqs 5.1-5.7 ideal case)"}
+  - {name: phase, type: Real, causality: output, variability: discrete, description: "phase in degrees of signal 2 against signal 1 (eq 5.7; 180 deg ideal)"}
