@@ -148,3 +148,13 @@ def test_hot_steady_states_agree_with_the_long_transient(conservative):
         assert tr.d_free[-1] == pytest.approx(float(ss.d_free), rel=1e-9)
     with pytest.warns(ModelWarning, match="melting point"):
         th.steady(vb, 0.74)
+
+
+def test_current_for_temperature_limits():
+    vb = th.VBeam(**GOOD)
+    with pytest.warns(ModelWarning, match="melting point"):
+        hot = th.current_for_temperature(vb, 2000.0)
+    with pytest.warns(ModelWarning, match="melting point"):
+        assert float(th.steady(vb, hot).T_max) == pytest.approx(2000.0, abs=1e-5)
+    with pytest.raises(ValueError, match="not reached"), pytest.warns(ModelWarning):
+        th.current_for_temperature(vb, 3500.0)

@@ -600,7 +600,7 @@ lf_status ta_current_for_temperature(const ta_params *p, double T_max, double *I
 {
     ta_solver *s;
     lf_status st;
-    double slo = 0.0, flo, shi, fhi, sx = 0.0, fx;
+    double slo = 0.0, flo, shi, fhi, sx = 0.0, fx = NAN;
     double m, theta, J2, k0;
     int side = 0, it;
 
@@ -610,6 +610,9 @@ lf_status ta_current_for_temperature(const ta_params *p, double T_max, double *I
     st = ta_solver_create(&s, p, log);
     if (s == NULL)
         return st;
+    if (T_max > TA_T_MELT)
+        st = lf_worst(st, lf_log(log, LF_WARNING, "T_max = %g K is above the melting point of "
+                                 "nickel (%g K): the results are not physical", T_max, TA_T_MELT));
     /* first guess from eq 3.3 with the properties at T_ambient: peak = J^2 rho/(k m^2)(1 - 1/cosh) */
     k0 = k_of(s, p->T_ambient);
     m = sqrt(s->G / k0);
@@ -653,6 +656,9 @@ lf_status ta_current_for_temperature(const ta_params *p, double T_max, double *I
         }
     }
     ta_solver_free(s);
+    if (!(fabs(fx) <= 1e-6 * T_max))
+        return lf_log(log, LF_ERROR, "T_max = %g K is not reached: the steady state runs away "
+                      "first (at about %g A)", T_max, sqrt(sx));
     *I = sqrt(sx);
     return st;
 }
