@@ -57,25 +57,12 @@ def run(args) -> int:
     given = _parse_open_areas(args.open_area)
     if args.process:
         if args.design:
-            raise InputError("give a DESIGN or --process, not both", file="command line", field="--process")
-        process = recipes.load_process(args.process)
-        areas = manifest.open_areas if manifest else {}
-        areas = {**areas, **given}
-        result = planner.plan(process, areas or None,
-                              mask_tones=manifest.tones if manifest else None,
-                              manifest_file=manifest.path if manifest else None,
-                              open_area_source="mask manifest" if manifest else "--open-area",
-                              source=manifest.path if manifest else "--open-area")
+            raise InputError("give a DESIGN or --process, not both", file="command line",
+                             field="--process")
+        result = planner.plan_areas(recipes.load_process(args.process), None, manifest, given)
     else:
         design = recipes.load_design(args.design or recipes.default_design_path())
-        if given:
-            areas = {**(manifest.open_areas if manifest else design.open_areas or {}), **given}
-            result = planner.plan(design.process, areas, design_name=design.name,
-                                  mask_tones=manifest.tones if manifest else None,
-                                  manifest_file=manifest.path if manifest else None,
-                                  open_area_source="--open-area", source=design.source_path)
-        else:
-            result = planner.plan_design(design, manifest)
+        result = planner.plan_design(design, manifest, given)
     planner.write_outputs(result, args.json, args.csv, args.chart)
     out = sys.stdout
     out.write(planner.plan_table(result))

@@ -1,1 +1,16 @@
-"""ligafab.process: recipe and design loading (units via pint), traveler, plating, stress, rules."""
+"""ligafab.process: recipe and design loading (units via pint), traveler, plating, stress, rules.
+
+    from ligafab.process import load_design, plan_design
+    design = load_design(default_design_path())
+    result = plan_design(design)            # or plan(process, {"L1": 6e-5, ...}) with m^2
+
+Modules: recipes (loader), schema (JSON Schema), plating (schedule), faraday, chemistry (bath),
+stress (eqs 2.1-2.3), rules (findings), traveler (run card), planner (plan + writers),
+manifest (mask manifest reader). This package never imports layout, fmus or cosim.
+"""
+from ligafab.process.planner import Plan, plan, plan_design
+from ligafab.process.recipes import (default_design_path, load_design, load_process,
+                                     shipped_process_path)
+
+__all__ = ["Plan", "plan", "plan_design", "default_design_path", "load_design", "load_process",
+           "shipped_process_path"]

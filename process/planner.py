@@ -57,14 +57,26 @@ def plan(process, open_areas: dict, *, mask_tones: dict | None = None,
                 tuple(recipe_stress_tests(process)), open_area_source, design_name)
 
 
-def plan_design(design, manifest=None) -> Plan:
-    """Plan a loaded design with its own open areas, or those of a mask manifest."""
+def plan_design(design, manifest=None, extra_open_areas: dict | None = None) -> Plan:
+    """Plan a loaded design with its own open areas, or those of a mask manifest; entries of
+    `extra_open_areas` (m^2 by layer) override either."""
+    return plan_areas(design.process, design, manifest, extra_open_areas)
+
+
+def plan_areas(process, design=None, manifest=None, extra_open_areas: dict | None = None) -> Plan:
+    """Plan `process` with open areas from a manifest, else the design, then `extra_open_areas`."""
     if manifest is not None:
-        return plan(design.process, manifest.open_areas, mask_tones=manifest.tones,
-                    manifest_file=manifest.path, open_area_source=f"mask manifest {manifest.path}",
-                    design_name=design.name, source=manifest.path)
-    return plan(design.process, design.open_areas, open_area_source="design open_areas",
-                design_name=design.name, source=design.source_path)
+        areas, origin, source = manifest.open_areas, f"mask manifest {manifest.path}", manifest.path
+    elif design is not None:
+        areas, origin, source = design.open_areas, "design open_areas", design.source_path
+    else:
+        areas, origin, source = None, "--open-area", None
+    if extra_open_areas:
+        areas = {**(areas or {}), **extra_open_areas}
+        origin += " and --open-area"
+    return plan(process, areas, mask_tones=manifest.tones if manifest else None,
+                manifest_file=manifest.path if manifest else None, open_area_source=origin,
+                design_name=design.name if design else None, source=source)
 
 
 # ------------------------------------------------------------------------------------- document
@@ -73,27 +85,25 @@ def _num(value: float) -> float:
     return float(f"{value:.{JSON_DIGITS}g}")
 
 
+# JSON key, LayerSchedule attribute, scale from SI
+LAYER_COLUMNS = (
+    ("thickness_um", "nickel_thickness", 1e6), ("overplate_um", "overplate", 1e6),
+    ("plated_thickness_um", "plated_thickness", 1e6),
+    ("current_density_A_per_m2", "current_density", 1.0), ("efficiency", "efficiency", 1.0),
+    ("rate_um_per_min", "rate", 60e6), ("time_min", "time", 1 / 60),
+    ("open_area_cm2", "open_area", 1e4), ("thieves_cm2", "thieves", 1e4),
+    ("fixtures_cm2", "fixtures", 1e4), ("plated_area_cm2", "plated_area", 1e4),
+    ("current_A", "current", 1.0), ("ampere_hours", "ampere_hours", 1.0),
+    ("nickel_mass_g", "nickel_mass", 1e3), ("min_anode_area_cm2", "min_anode_area", 1e4),
+    ("strip_current_A", "strip_current", 1.0), ("strip_ampere_hours", "strip_ampere_hours", 1.0),
+)
+
+
 def layer_row(row) -> dict:
-    return {
-        "name": row.name,
-        "thickness_um": _num(row.nickel_thickness * 1e6),
-        "overplate_um": _num(row.overplate * 1e6),
-        "plated_thickness_um": _num(row.plated_thickness * 1e6),
-        "current_density_A_per_m2": _num(row.current_density),
-        "efficiency": _num(row.efficiency),
-        "rate_um_per_min": _num(row.rate * 60e6),
-        "time_min": _num(row.time / 60),
-        "open_area_cm2": _num(row.open_area * 1e4),
-        "thieves_cm2": _num(row.thieves * 1e4),
-        "fixtures_cm2": _num(row.fixtures * 1e4),
-        "plated_area_cm2": _num(row.plated_area * 1e4),
-        "current_A": _num(row.current),
-        "ampere_hours": _num(row.ampere_hours),
-        "nickel_mass_g": _num(row.nickel_mass * 1e3),
-        "min_anode_area_cm2": _num(row.min_anode_area * 1e4),
-        "strip_current_A": _num(row.strip_current),
-        "strip_ampere_hours": _num(row.strip_ampere_hours),
-    }
+    """One schedule row in the JSON/CSV units (um, min, cm^2, A, g)."""
+    out = {"name": row.name}
+    out.update((key, _num(getattr(row, attr) * scale)) for key, attr, scale in LAYER_COLUMNS)
+    return out
 
 
 def _file_digest(path: str | None) -> str | None:

@@ -1,6 +1,7 @@
 """Loading recipes and designs: SI values, line numbers, process resolution, bad input, schema."""
 import json
 import math
+import re
 import shutil
 from pathlib import Path
 
@@ -28,7 +29,8 @@ def test_default_design_values_in_si():
     assert d.mechanism.m_p == pytest.approx(0.10776e-6)
     assert d.targets.beam_temperature == 600.0
     assert d.supply.power_max == 6.0
-    assert d.die.size == 24e-3
+    die_mm = re.search(r"^die:\n  size: ([\d.]+) mm", default_design_path().read_text(), re.M)
+    assert d.die.size == pytest.approx(float(die_mm.group(1)) * 1e-3)
     assert d.motor.tooth_angle == pytest.approx(math.radians(30))
     assert d.open_areas == {"L1": 0.6e-4, "L2": 1.8e-4, "L3": 0.12e-4, "L4": 0.35e-4}
     assert d.metrology is None

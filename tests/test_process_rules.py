@@ -278,3 +278,16 @@ def test_one_layer_oxide_process_passes():
     assert result.verdict == "pass"
     assert _severity(result, "release.oxide") == {"info"}
     assert result.layers[0].plated_thickness == pytest.approx(42e-6)
+
+
+def test_stress_reading_out_of_range_in_a_recipe(tmp_path):
+    def reading(doc):
+        doc["stress_tests"] = [{"layer": "L2", "K": 0.4, "strip_material": "copper-iron",
+                                "U": 23, "spread": "together", "W": "41.1 mg", "time": "60 min"}]
+    result, path = _plan(tmp_path, reading)
+    [f] = _only(result, "stress.scale_range")
+    assert f.severity == "error"
+    _assert_names_line(f, path, "U: 23")
+    [info] = _only(result, "stress.reading")
+    assert "compressive" in info.message
+    assert result.stress[0][1].modulus_ratio == 1.715
