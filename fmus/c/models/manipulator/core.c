@@ -680,6 +680,12 @@ int mp_forces1(const mp_geom *g, const double Q[3], const double Qd[3], const do
     if (!mp_ik1(g, Q, P, t1, t2))
         return 1;
     for (i = 0; i < 3; i++) {
+        /* a limb stretched to theta1 or theta2 = +-90 deg (BB = 0 or AA = 0) is singular too:
+         * its Jacobian determinant R d cos(theta1) cos(theta2) vanishes */
+        if (cos(t1[i]) < 1e-9 || cos(t2[i]) < 1e-9)
+            return 2;
+    }
+    for (i = 0; i < 3; i++) {
         L[i].t1 = t1[i]; L[i].t2 = t2[i]; L[i].P = P[i];
         limb_kinematics(g, i, Qd, Qdd, static_only, &L[i]);
     }
@@ -775,7 +781,8 @@ lf_status mp_forces(const mp_mech *mech, size_t n, const double *Q, const double
                           "reachable", k, Q[3 * k], Q[3 * k + 1], Q[3 * k + 2]);
         if (res == 2)
             return lf_log(log, LF_DISCARD, "slider forces: row %zu, Q = (%g, %g, %g) m is a singular "
-                          "pose (flat platform, Z = a): the slider forces are unbounded there",
+                          "pose (flat platform Z = a, or a limb stretched to 90 deg): the slider forces are "
+                          "unbounded there",
                           k, Q[3 * k], Q[3 * k + 1], Q[3 * k + 2]);
     }
     return st;

@@ -105,8 +105,9 @@ static lf_status fill_outputs(mp_state *s, struct lf_vars *v, const double Q[3],
     if (res == 2) {
         F[0] = F[1] = F[2] = 0;
         if (!s->prev_singular)
-            st = lf_log(log, LF_WARNING, "Manipulator: flat singular pose (Z = a = %g m): the slider "
-                        "forces are unbounded there; F1..F3 = 0 and singular = true", s->g.m.a);
+            st = lf_log(log, LF_WARNING, "Manipulator: singular pose at (%g, %g, %g) m (flat platform "
+                        "Z = a = %g m, or a limb stretched to 90 deg): the slider forces are unbounded "
+                        "there; F1..F3 = 0 and singular = true", Q[0], Q[1], Q[2], s->g.m.a);
     } else if (res != 0) {
         return lf_log(log, LF_ERROR, "Manipulator: internal error in the slider forces");
     }

@@ -9,8 +9,9 @@ description: >-
   the two previous communication points define a quadratic in time whose first and second
   derivatives at the current point are used (the second-order form of eq 3.77's difference; one
   previous point gives a first-order difference and zero acceleration, none gives rest).
-  Set static_only to use stiffness and gravity only. The flat pose (Z = a) is singular: there
-  the forces are unbounded, F = 0 is reported with singular = true and a warning.
+  Set static_only to use stiffness and gravity only. The flat pose (Z = a) is singular (so is a
+  limb stretched to 90 deg): the forces are unbounded there, F = 0 is reported with
+  singular = true and a warning. Slider positions no platform position fits are discarded steps.
 cores: [manipulator]
 default_experiment: {start: 0, stop: 7.8, step: 1.0e-2}
 variables:
@@ -61,7 +62,7 @@ variables:
   - {name: theta2_limit_2, type: Boolean, causality: output, variability: discrete, description: "theta2 of limb 2 outside its limits"}
   - {name: theta2_limit_3, type: Boolean, causality: output, variability: discrete, description: "theta2 of limb 3 outside its limits"}
   - {name: within_limits, type: Boolean, causality: output, variability: discrete, description: "every joint and slider within its limits (the point is in the workspace)"}
-  - {name: singular, type: Boolean, causality: output, variability: discrete, description: "flat singular pose (Z = a); the forces are not defined there"}
+  - {name: singular, type: Boolean, causality: output, variability: discrete, description: "singular pose (flat platform Z = a, or a limb stretched to 90 deg); F1..F3 = 0 there, the forces are not defined"}
   - {name: F1, type: Real, causality: output, variability: continuous, unit: N, description: "force slider 1 must push toward the platform (-Qhat_7, eq 3.74)"}
   - {name: F2, type: Real, causality: output, variability: continuous, unit: N, description: "force slider 2 must push toward the platform (-Qhat_8, eq 3.75)"}
   - {name: F3, type: Real, causality: output, variability: continuous, unit: N, description: "force slider 3 must push toward the platform (-Qhat_9, eq 3.76)"}
