@@ -189,10 +189,26 @@ def _call(name: str, *args) -> None:
     sink.raise_or_warn(status, stacklevel=4)
 
 
+def _check_numbers(name: str, obj) -> None:
+    for f in fields(obj):
+        v = getattr(obj, f.name)
+        if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
+            raise ValueError(f"{name}.{f.name} = {v!r}: must be a real number (SI units)")
+
+
 def _check_mech(mech) -> Mechanism:
     if not isinstance(mech, Mechanism):
         raise ValueError(f"mech: expected a Mechanism, got {type(mech).__name__}")
+    _check_numbers("mech", mech)
     return mech
+
+
+def _check_limits(limits) -> Limits:
+    limits = Limits() if limits is None else limits
+    if not isinstance(limits, Limits):
+        raise ValueError(f"limits: expected a Limits, got {type(limits).__name__}")
+    _check_numbers("limits", limits)
+    return limits
 
 
 def _points(name: str, x) -> np.ndarray:
@@ -243,9 +259,7 @@ def limit_flags(mech: Mechanism, points, limits: Limits | None = None) -> np.nda
     FLAG_SLIDER << i, FLAG_THETA1 << i, FLAG_THETA2 << i for limb i = 0, 1, 2 outside; -1 when the
     point has no inverse kinematics. The FMU's limit outputs are these bits."""
     _check_mech(mech)
-    limits = Limits() if limits is None else limits
-    if not isinstance(limits, Limits):
-        raise ValueError(f"limits: expected a Limits, got {type(limits).__name__}")
+    limits = _check_limits(limits)
     Q = _finite("points", _points("points", points))
     flags = np.empty(len(Q), dtype=np.intc)
     _call("mp_limit_flags", ctypes.byref(mech._c()), ctypes.byref(limits._c()), len(Q), _ptr(Q),
@@ -265,9 +279,7 @@ def workspace_run(mech: Mechanism, n: int, seed: int = 0, limits: Limits | None 
     (same estimator V_w = V_box n_in / n, lower variance). Deterministic in (mech, n, seed, box).
     At most `max_points` inside points are returned (the PI uses all of them)."""
     _check_mech(mech)
-    limits = Limits() if limits is None else limits
-    if not isinstance(limits, Limits):
-        raise ValueError(f"limits: expected a Limits, got {type(limits).__name__}")
+    limits = _check_limits(limits)
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
         raise ValueError(f"n = {n!r}: must be an integer >= 1")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= seed < 2 ** 64:

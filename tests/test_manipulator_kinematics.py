@@ -173,5 +173,9 @@ def test_bad_arguments_raise_value_error_naming_them():
         mp.inverse_kinematics(mp.Mechanism(L1=-1e-6), [[0, 0, 1e-4]])
     with pytest.raises(ValueError, match="gamma"):
         mp.forward_kinematics(mp.Mechanism(gamma=0.0), [[3e-3] * 3])
+    with pytest.raises(ValueError, match="mech.E"):
+        mp.inverse_kinematics(mp.Mechanism(E="195 GPa"), [[0, 0, 1e-4]])
+    with pytest.raises(ValueError, match="limits.s_max"):
+        mp.limit_flags(MECH, [[0, 0, 1e-4]], mp.Limits(s_max=None))
     with pytest.raises(ValueError, match="phi"):
         mp.forward_kinematics(mp.Mechanism(phi3=mp.Mechanism().phi1), [[3e-3] * 3])
