@@ -97,12 +97,12 @@ def test_only_fmi_symbols_are_exported(built):
     assert names and all(n.startswith(f"fmi{version}") for n in names), names
 
 
-def _fmpy_run(folder, version):
+def _fmpy_run(folder, version, path=None):
     from fmpy import simulate_fmu
 
     h, stop = fs.experiment(folder)
     outs = [v.name for v in fs.real_outputs(folder)]
-    res = simulate_fmu(str(fs.fmu(folder, version)), start_time=0.0, stop_time=stop, step_size=h,
+    res = simulate_fmu(str(path or fs.fmu(folder, version)), start_time=0.0, stop_time=stop, step_size=h,
                        output_interval=h, start_values=fs.inputs(folder), output=outs)
     return {name: res[name][-1] for name in outs} | {"time": res["time"][-1]}
 
@@ -221,22 +221,55 @@ def test_start_values_override_changes_binary_xml_and_token(tmp_path):
     assert res["y"][-1] == pytest.approx(2.0 * (1 - math.exp(-2.0)), rel=1e-9)
 
 
-@pytest.mark.parametrize("version", VERSIONS)
-def test_fmpy_rebuilds_from_sources(tmp_path, version):
-    """FMPy's own build (cmake, sources/ and the build description only) gives a working FMU."""
-    from fmpy import simulate_fmu
+REBUILDS = [(m, 3) for m in MODELS] + [("fixture_lag", 2)]   # cmake costs ~4 s a build: FMI 2 on the fixture
+
+
+@pytest.mark.parametrize("folder, version", REBUILDS, ids=[f"{m}-fmi{v}" for m, v in REBUILDS])
+def test_fmpy_rebuilds_from_sources(folder, version, tmp_path):
+    """FMPy's own build (cmake; sources/ and the build description, or for FMI 2.0 the
+    CoSimulation SourceFiles, only) gives a binary that computes the same outputs as ours."""
     from fmpy.build import build_platform_binary
 
     if shutil.which("cmake") is None:
         pytest.fail("cmake is needed by fmpy's build_platform_binary")
+    path = fs.fmu(folder, version)
     unz = tmp_path / "unzipped"
-    with zipfile.ZipFile(fs.fmu("fixture_lag", version)) as z:
+    with zipfile.ZipFile(path) as z:
         z.extractall(unz)
     so = next((unz / "binaries").rglob("*.so"))
     so.unlink()
     (tmp_path / "build").mkdir()
     build_platform_binary(unz, build_dir=tmp_path / "build")
     assert so.exists()
-    res = simulate_fmu(str(unz), stop_time=0.5, step_size=1e-3, start_values={"u": 1.0, "tau": 0.2},
-                       output=["y"])
-    assert res["y"][-1] == pytest.approx(2.0 * (1 - math.exp(-2.5)), rel=1e-12)
+    rebuilt = tmp_path / "rebuilt.fmu"
+    with zipfile.ZipFile(rebuilt, "w") as z:
+        for f in sorted(unz.rglob("*")):
+            if f.is_file():
+                z.write(f, f.relative_to(unz).as_posix())
+    ours = _fmpy_run(folder, version)
+    theirs = _fmpy_run(folder, version, rebuilt)
+    for k, x in ours.items():
+        assert theirs[k] == pytest.approx(x, rel=1e-9, abs=1e-300), k
+
+
+def test_two_instances_in_one_process_are_independent():
+    """No global state: two interleaved instances of the same FMU keep their own values."""
+    logs = [fs.Log(), fs.Log()]
+    a, b = (fs.fmi2_slave("fixture_lag", log) for log in logs)
+    u, y = fs.vr("fixture_lag", "u"), fs.vr("fixture_lag", "y")
+    for s, value in ((a, 1.0), (b, -3.0)):
+        s.setupExperiment(startTime=0.0)
+        s.setReal([u], [value])
+        s.enterInitializationMode()
+        s.exitInitializationMode()
+    t = 0.0
+    for _ in range(100):
+        a.doStep(t, 1e-3)
+        b.doStep(t, 1e-3)
+        t += 1e-3
+    decay = 1 - math.exp(-0.1 / 0.1)
+    assert a.getReal([y])[0] == pytest.approx(2.0 * decay, rel=1e-12)
+    assert b.getReal([y])[0] == pytest.approx(-6.0 * decay, rel=1e-12)
+    for s in (a, b):
+        s.terminate()
+        s.freeInstance()
