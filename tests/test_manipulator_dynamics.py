@@ -124,6 +124,47 @@ def test_inertial_forces_satisfy_the_power_balance():
     assert np.abs(power - dT).max() < 1e-6 * scale
 
 
+def test_inertial_forces_equal_dalembert_in_slider_coordinates():
+    """All three components, independently of the multipliers: with the slider positions as the
+    three independent coordinates, the inertial generalized force is sum_k m_k (dr_k/dP)^T r_k''
+    over the point masses (platform, bar centroids, sliders). dr_k/dP by central differences
+    through the forward kinematics, r_k'' by 4th-order differences in time."""
+    dt = 2e-7
+    t = np.arange(0, 2e-4, dt)
+    w = 2 * np.pi * np.array([1200.0, 900.0, 1500.0])
+    amp = np.array([70, -90, 120]) * UM
+    Qc = np.array([-40, 25, 500]) * UM
+    Q = Qc + amp * np.sin(np.outer(t, w))
+    Qd = amp * w * np.cos(np.outer(t, w))
+    Qdd = -amp * w ** 2 * np.sin(np.outer(t, w))
+    sel = np.arange(2, len(t) - 2, 97)
+    Fin = (mp.slider_forces(MECH, t[sel], Q[sel], Qd[sel], Qdd[sel])
+           - mp.slider_forces(MECH, t[sel], Q[sel], static=True))
+    G, P = bar_centroids(MECH, Q)
+
+    def acc(y):
+        return (-y[sel - 2] + 16 * y[sel - 1] - 30 * y[sel] + 16 * y[sel + 1] - y[sel + 2]) / (12 * dt ** 2)
+
+    Qa, Ga, Pa = acc(Q), acc(G), acc(P)
+    eps = 1e-9
+    for n, k in enumerate(sel):
+        JQ = np.empty((3, 3))
+        JG = np.empty((3, 3, 3))
+        for j in range(3):
+            dP = np.zeros(3)
+            dP[j] = eps
+            Qp, ok = mp.forward_kinematics(MECH, np.vstack([P[k] + dP, P[k] - dP]))
+            assert ok.all()
+            Gp, _ = bar_centroids(MECH, Qp)
+            JQ[:, j] = (Qp[0] - Qp[1]) / (2 * eps)
+            JG[:, :, j] = (Gp[0] - Gp[1]) / (2 * eps)
+        gen = MECH.m_p * JQ.T @ Qa[n] + MECH.m_s * Pa[n]
+        for i in range(3):
+            gen = gen + MECH.m_c * JG[i].T @ Ga[n, i]
+        assert np.allclose(Fin[n], -gen, rtol=0, atol=1e-6 * np.abs(gen).max())
+    assert np.abs(Fin).max() > 1e-4   # N: a real test of the inertia
+
+
 def test_trajectory_3_6_2_maximum_is_2_41_mN_limb_2_at_Q3():
     """NOTES.md section 2: 2.41 mN, limb 2 at Q3 = (100, 100, 500) um (the published 2.57 mN
     cannot be reproduced from table 3.2)."""
