@@ -167,7 +167,10 @@ class Quantity(Kind):
             if self.dimension != "dimensionless" and not (value == 0 and self.lower == 0 and
                                                           not self.open_lower):
                 _fail(ctx, node, path, f"{value!r} has no unit", self.allowed())
-            number = float(value)
+            try:
+                number = float(value)
+            except OverflowError:
+                number = math.inf
             if not math.isfinite(number):
                 _fail(ctx, node, path, f"{value!r} is not a finite number", self.allowed())
         elif isinstance(value, str):

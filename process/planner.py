@@ -49,9 +49,10 @@ class Plan:
 
 def plan(process, open_areas: dict, *, mask_tones: dict | None = None,
          manifest_file: str | None = None, open_area_source: str = "given",
-         design_name: str | None = None, source: str | None = None) -> Plan:
+         design_name: str | None = None, source: str | None = None,
+         source_line: int | None = None) -> Plan:
     """Plan a run of `process` for masks with `open_areas` (m^2 per process layer name)."""
-    schedule = plating_schedule(process, open_areas, source)
+    schedule = plating_schedule(process, open_areas, source, source_line)
     findings = check_process(process, schedule, mask_tones, manifest_file)
     return Plan(process, schedule, traveler(process, schedule), tuple(findings),
                 tuple(recipe_stress_tests(process)), open_area_source, design_name)
@@ -65,10 +66,12 @@ def plan_design(design, manifest=None, extra_open_areas: dict | None = None) -> 
 
 def plan_areas(process, design=None, manifest=None, extra_open_areas: dict | None = None) -> Plan:
     """Plan `process` with open areas from a manifest, else the design, then `extra_open_areas`."""
+    line = None
     if manifest is not None:
         areas, origin, source = manifest.open_areas, f"mask manifest {manifest.path}", manifest.path
     elif design is not None:
         areas, origin, source = design.open_areas, "design open_areas", design.source_path
+        line = design.line_of("open_areas") if design.open_areas is not None else design.line_of()
     else:
         areas, origin, source = None, "--open-area", None
     if extra_open_areas:
@@ -76,7 +79,7 @@ def plan_areas(process, design=None, manifest=None, extra_open_areas: dict | Non
         origin += " and --open-area"
     return plan(process, areas, mask_tones=manifest.tones if manifest else None,
                 manifest_file=manifest.path if manifest else None, open_area_source=origin,
-                design_name=design.name if design else None, source=source)
+                design_name=design.name if design else None, source=source, source_line=line)
 
 
 # ------------------------------------------------------------------------------------- document

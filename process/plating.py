@@ -85,23 +85,24 @@ def plated_thickness(layer) -> float:
     return layer.nickel_thickness + (layer.cmp.overplate if layer.cmp is not None else 0.0)
 
 
-def check_open_areas(process, open_areas, source: str | None = None) -> dict:
+def check_open_areas(process, open_areas, source: str | None = None,
+                     line: int | None = None) -> dict:
     """The open area (m^2) of each process layer; InputError naming the missing/invalid one."""
     if open_areas is None:
         raise InputError("no mask open areas: give the design's open_areas or a mask manifest",
-                         file=source, field="open_areas",
+                         file=source, line=line, field="open_areas",
                          allowed="an area per layer: " + ", ".join(l.name for l in process.layers))
     areas = {}
     for layer in process.layers:
         if layer.name not in open_areas:
-            raise InputError(f"no open area for layer {layer.name}", file=source,
+            raise InputError(f"no open area for layer {layer.name}", file=source, line=line,
                              field=f"open_areas.{layer.name}",
                              allowed="an area per layer: " + ", ".join(l.name for l in process.layers))
         value = open_areas[layer.name]
         if isinstance(value, bool) or not isinstance(value, (int, float)) or \
                 not math.isfinite(value) or value < 0:
             raise InputError(f"open area {value!r} is not a non-negative area in m^2", file=source,
-                             field=f"open_areas.{layer.name}", allowed=">= 0 m^2")
+                             line=line, field=f"open_areas.{layer.name}", allowed=">= 0 m^2")
         areas[layer.name] = float(value)
     return areas
 
@@ -128,9 +129,10 @@ def schedule_layer(layer, bath, plating, open_area: float) -> LayerSchedule:
         strip_ampere_hours=strip_current * seconds / 3600.0)
 
 
-def plating_schedule(process, open_areas: dict, source: str | None = None) -> Schedule:
+def plating_schedule(process, open_areas: dict, source: str | None = None,
+                     line: int | None = None) -> Schedule:
     """Per-layer plating schedule of a process for the masks' open areas (m^2 by layer name)."""
-    areas = check_open_areas(process, open_areas, source)
+    areas = check_open_areas(process, open_areas, source, line)
     rows = tuple(schedule_layer(layer, process.bath, process.plating, areas[layer.name])
                  for layer in process.layers)
     strip = process.plating.stress_strip

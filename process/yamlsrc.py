@@ -88,14 +88,15 @@ def parse_document(text: str, file: str) -> Map:
     return located
 
 
-def _convert(node, file: str, counter: list, depth: int, owner_line: int | None = None) -> Node:
+def _convert(node, file: str, counter: list, depth: int, owner_line: int | None = None,
+             path: str = "") -> Node:
     counter[0] += 1
     line = node.start_mark.line + 1
     if counter[0] > MAX_NODES or depth > 60:
         raise InputError("document too large or too deeply nested", file=file, line=line)
     if isinstance(node, yaml.MappingNode):
         if node.tag != _PLAIN + "map":
-            raise _bad_tag(node, file, line)
+            raise _bad_tag(node, file, line, path)
         items: dict = {}
         for key_node, value_node in node.value:
             key_line = key_node.start_mark.line + 1
@@ -107,27 +108,30 @@ def _convert(node, file: str, counter: list, depth: int, owner_line: int | None 
             key = key_node.value
             if key in items:
                 raise InputError(f"key {key!r} appears twice (first on line {items[key][0]})",
-                                 file=file, line=key_line, field=key)
-            items[key] = (key_line, _convert(value_node, file, counter, depth + 1, key_line))
+                                 file=file, line=key_line, field=f"{path}.{key}" if path else key)
+            items[key] = (key_line, _convert(value_node, file, counter, depth + 1, key_line,
+                                             f"{path}.{key}" if path else key))
         return Map(items, owner_line or line)
     if isinstance(node, yaml.SequenceNode):
         if node.tag != _PLAIN + "seq":
-            raise _bad_tag(node, file, line)
-        return Seq(tuple(_convert(v, file, counter, depth + 1) for v in node.value), line)
+            raise _bad_tag(node, file, line, path)
+        return Seq(tuple(_convert(v, file, counter, depth + 1, path=f"{path}[{i}]")
+                         for i, v in enumerate(node.value)), line)
     if node.tag not in _SCALAR_TAGS:
-        raise _bad_tag(node, file, line)
+        raise _bad_tag(node, file, line, path)
     if node.tag == _PLAIN + "timestamp":
         return Scalar(node.value, line)  # dates are text to us
     try:
         value = _CONSTRUCTOR.construct_object(node, deep=True)
     except (yaml.YAMLError, ValueError, OverflowError) as exc:
-        raise InputError(f"cannot read value {node.value!r}: {exc}", file=file, line=line) from None
+        raise InputError(f"cannot read value {node.value!r}: {exc}", file=file, line=line,
+                         field=path or None) from None
     return Scalar(value, line)
 
 
-def _bad_tag(node, file: str, line: int) -> InputError:
+def _bad_tag(node, file: str, line: int, path: str = "") -> InputError:
     tag = node.tag.replace(_PLAIN, "!!")
-    return InputError(f"YAML tag {tag} is not allowed", file=file, line=line,
+    return InputError(f"YAML tag {tag} is not allowed", file=file, line=line, field=path or None,
                       allowed="plain YAML values (no tags)")
 
 

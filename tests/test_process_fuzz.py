@@ -22,7 +22,7 @@ UNITS = ["um", "m", "mm", "nm", "angstrom", "inch", "degC", "K", "degF", "A/m^2"
          "mA/cm^2", "g/L", "kg", "mg", "s", "min", "h", "%", "deg", "rad", "GPa", "psi", "cm^2",
          "um^4", "V", "W", "A", "mJ/cm^2", "m/s^2", "L", "furlong", "um/", "**", "1/0", ""]
 NUMBERS = st.one_of(st.integers(-10**6, 10**6), st.floats(allow_nan=True, allow_infinity=True),
-                    st.sampled_from([0, -1, 1e308, -0.0, 1e-320]))
+                    st.sampled_from([0, -1, 1e308, -0.0, 1e-320, 10**400, -(10**400)]))
 SCALARS = st.one_of(
     st.none(), st.booleans(), NUMBERS, st.text(max_size=12),
     st.builds(lambda n, u: f"{n} {u}", NUMBERS, st.sampled_from(UNITS)),
@@ -85,7 +85,7 @@ def _dump(doc) -> str:
 
 _DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
 
-FUZZ = settings(max_examples=1000, deadline=None, derandomize=True,
+FUZZ = settings(max_examples=1000, deadline=None, derandomize=True, database=None,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 
 
@@ -102,7 +102,7 @@ def test_mutated_process_recipes(data):
     _plan_if_loaded(process)
 
 
-@settings(max_examples=700, deadline=None, derandomize=True,
+@settings(max_examples=700, deadline=None, derandomize=True, database=None,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(st.data())
 def test_mutated_designs(data):
@@ -119,7 +119,7 @@ TEXT_EDITS = st.sampled_from(["!!python/object/apply:os.system [ls]", "!!binary 
                               "key: [1, 2", "'", '"', "%YAML 1.1", "---", "...", "? [a]: b"])
 
 
-@settings(max_examples=1000, deadline=None, derandomize=True,
+@settings(max_examples=1000, deadline=None, derandomize=True, database=None,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(st.data())
 def test_textually_damaged_recipes(data):

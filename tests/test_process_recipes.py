@@ -119,7 +119,7 @@ def _error(tmp_path, text, name="r.yaml", loader=load_process) -> InputError:
     ("resist: AZ9245\n      thickness: 22 um", "resist: AZ4620\n      thickness: 22 um",
      "layers[1].mold.resist", "AZ4620"),
     ("temperature: 40 degC", "temperature: !!python/object/apply:os.system [ls]",
-     None, "python"),
+     "bath.temperature", "python"),
 ])
 def test_bad_values_name_file_line_field(tmp_path, old, new, field, line_text):
     text = FOUR.read_text()
