@@ -89,6 +89,23 @@ void dr_currents(double psi, double I_m, double I_c, int sequence, int dir, doub
     if (!rev_on) I[2] = I[3] = 0.0;
 }
 
+lf_status dr_currents_batch(size_t n, const double *psi, const int *dir, double I_m, double I_c,
+                            int sequence, double *I, const lf_logger *log)
+{
+    size_t i;
+    lf_status st = dr_ideal(I_m, I_c, NULL, NULL, log);
+
+    if (st >= LF_DISCARD) return st;
+    if (sequence < 0 || sequence > 2)
+        return lf_log(log, LF_ERROR, "Drive: sequence = %d must be 0, 1 or 2", sequence);
+    for (i = 0; i < n; i++) {
+        if (!dr_fin(psi[i]))
+            return lf_log(log, LF_ERROR, "Drive: psi[%zu] = %g is not finite", i, psi[i]);
+        dr_currents(psi[i], I_m, I_c, sequence, dir ? dir[i] : +1, I + 4 * i);
+    }
+    return LF_OK;
+}
+
 lf_status dr_check(const dr_params *p, const lf_logger *log)
 {
     mp_geom g;

@@ -91,6 +91,10 @@ double dr_frequency(double v, double tooth);
  * motion (+1 / -1; 0 is treated as +1) for the sequence choice. */
 void dr_currents(double psi, double I_m, double I_c, int sequence, int dir, double I[4]);
 
+/* dr_currents over n phases: I is n x 4; dir may be NULL (all +1). */
+lf_status dr_currents_batch(size_t n, const double *psi, const int *dir, double I_m, double I_c,
+                            int sequence, double *I, const lf_logger *log);
+
 /* Validate parameters (LF_ERROR naming the parameter). */
 lf_status dr_check(const dr_params *p, const lf_logger *log);
 

@@ -9,38 +9,38 @@ cores: [drive, manipulator]
 default_experiment: {start: 0, stop: 7.8, step: 1.0e-4}
 variables:
   - {name: n_waypoints, type: Integer, causality: parameter, variability: fixed, start: 4, description: "number of waypoints used (1 .. 8)"}
-  - {name: wp1_x, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 1 X"}
-  - {name: wp1_y, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 1 Y"}
-  - {name: wp1_z, type: Real, causality: parameter, variability: fixed, start: 0.0002, unit: m, description: "platform waypoint 1 Z"}
-  - {name: wp2_x, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 2 X"}
-  - {name: wp2_y, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 2 Y"}
-  - {name: wp2_z, type: Real, causality: parameter, variability: fixed, start: 0.0005, unit: m, description: "platform waypoint 2 Z"}
-  - {name: wp3_x, type: Real, causality: parameter, variability: fixed, start: 0.0001, unit: m, description: "platform waypoint 3 X"}
-  - {name: wp3_y, type: Real, causality: parameter, variability: fixed, start: 0.0001, unit: m, description: "platform waypoint 3 Y"}
-  - {name: wp3_z, type: Real, causality: parameter, variability: fixed, start: 0.0005, unit: m, description: "platform waypoint 3 Z"}
-  - {name: wp4_x, type: Real, causality: parameter, variability: fixed, start: 0.0001, unit: m, description: "platform waypoint 4 X"}
-  - {name: wp4_y, type: Real, causality: parameter, variability: fixed, start: 0.0001, unit: m, description: "platform waypoint 4 Y"}
-  - {name: wp4_z, type: Real, causality: parameter, variability: fixed, start: 0.0002, unit: m, description: "platform waypoint 4 Z"}
-  - {name: wp5_x, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 5 X"}
-  - {name: wp5_y, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 5 Y"}
-  - {name: wp5_z, type: Real, causality: parameter, variability: fixed, start: 0.0002, unit: m, description: "platform waypoint 5 Z"}
-  - {name: wp6_x, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 6 X"}
-  - {name: wp6_y, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 6 Y"}
-  - {name: wp6_z, type: Real, causality: parameter, variability: fixed, start: 0.0002, unit: m, description: "platform waypoint 6 Z"}
-  - {name: wp7_x, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 7 X"}
-  - {name: wp7_y, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 7 Y"}
-  - {name: wp7_z, type: Real, causality: parameter, variability: fixed, start: 0.0002, unit: m, description: "platform waypoint 7 Z"}
-  - {name: wp8_x, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 8 X"}
-  - {name: wp8_y, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 8 Y"}
-  - {name: wp8_z, type: Real, causality: parameter, variability: fixed, start: 0.0002, unit: m, description: "platform waypoint 8 Z"}
-  - {name: dur_1, type: Real, causality: parameter, variability: fixed, start: 3.0, unit: s, description: "duration of the segment from waypoint 1 to 2"}
-  - {name: dur_2, type: Real, causality: parameter, variability: fixed, start: 1.8, unit: s, description: "duration of the segment from waypoint 2 to 3"}
-  - {name: dur_3, type: Real, causality: parameter, variability: fixed, start: 3.0, unit: s, description: "duration of the segment from waypoint 3 to 4"}
-  - {name: dur_4, type: Real, causality: parameter, variability: fixed, start: 1.0, unit: s, description: "duration of the segment from waypoint 4 to 5"}
-  - {name: dur_5, type: Real, causality: parameter, variability: fixed, start: 1.0, unit: s, description: "duration of the segment from waypoint 5 to 6"}
-  - {name: dur_6, type: Real, causality: parameter, variability: fixed, start: 1.0, unit: s, description: "duration of the segment from waypoint 6 to 7"}
-  - {name: dur_7, type: Real, causality: parameter, variability: fixed, start: 1.0, unit: s, description: "duration of the segment from waypoint 7 to 8"}
-  - {name: accel, type: Real, causality: parameter, variability: fixed, start: 3.0e-4, unit: m/s2, description: "acceleration and deceleration of each trapezoidal segment (ch. 3.6.2)"}
+  - {name: X_0, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 0 X (0-based)"}
+  - {name: Y_0, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 0 Y (0-based)"}
+  - {name: Z_0, type: Real, causality: parameter, variability: fixed, start: 0.0002, unit: m, description: "platform waypoint 0 Z (0-based)"}
+  - {name: X_1, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 1 X (0-based)"}
+  - {name: Y_1, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 1 Y (0-based)"}
+  - {name: Z_1, type: Real, causality: parameter, variability: fixed, start: 0.0005, unit: m, description: "platform waypoint 1 Z (0-based)"}
+  - {name: X_2, type: Real, causality: parameter, variability: fixed, start: 0.0001, unit: m, description: "platform waypoint 2 X (0-based)"}
+  - {name: Y_2, type: Real, causality: parameter, variability: fixed, start: 0.0001, unit: m, description: "platform waypoint 2 Y (0-based)"}
+  - {name: Z_2, type: Real, causality: parameter, variability: fixed, start: 0.0005, unit: m, description: "platform waypoint 2 Z (0-based)"}
+  - {name: X_3, type: Real, causality: parameter, variability: fixed, start: 0.0001, unit: m, description: "platform waypoint 3 X (0-based)"}
+  - {name: Y_3, type: Real, causality: parameter, variability: fixed, start: 0.0001, unit: m, description: "platform waypoint 3 Y (0-based)"}
+  - {name: Z_3, type: Real, causality: parameter, variability: fixed, start: 0.0002, unit: m, description: "platform waypoint 3 Z (0-based)"}
+  - {name: X_4, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 4 X (0-based)"}
+  - {name: Y_4, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 4 Y (0-based)"}
+  - {name: Z_4, type: Real, causality: parameter, variability: fixed, start: 0.0002, unit: m, description: "platform waypoint 4 Z (0-based)"}
+  - {name: X_5, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 5 X (0-based)"}
+  - {name: Y_5, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 5 Y (0-based)"}
+  - {name: Z_5, type: Real, causality: parameter, variability: fixed, start: 0.0002, unit: m, description: "platform waypoint 5 Z (0-based)"}
+  - {name: X_6, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 6 X (0-based)"}
+  - {name: Y_6, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 6 Y (0-based)"}
+  - {name: Z_6, type: Real, causality: parameter, variability: fixed, start: 0.0002, unit: m, description: "platform waypoint 6 Z (0-based)"}
+  - {name: X_7, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 7 X (0-based)"}
+  - {name: Y_7, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "platform waypoint 7 Y (0-based)"}
+  - {name: Z_7, type: Real, causality: parameter, variability: fixed, start: 0.0002, unit: m, description: "platform waypoint 7 Z (0-based)"}
+  - {name: T_0, type: Real, causality: parameter, variability: fixed, start: 3.0, unit: s, description: "duration of the segment from waypoint 0 to 1"}
+  - {name: T_1, type: Real, causality: parameter, variability: fixed, start: 1.8, unit: s, description: "duration of the segment from waypoint 1 to 2"}
+  - {name: T_2, type: Real, causality: parameter, variability: fixed, start: 3.0, unit: s, description: "duration of the segment from waypoint 2 to 3"}
+  - {name: T_3, type: Real, causality: parameter, variability: fixed, start: 1.0, unit: s, description: "duration of the segment from waypoint 3 to 4"}
+  - {name: T_4, type: Real, causality: parameter, variability: fixed, start: 1.0, unit: s, description: "duration of the segment from waypoint 4 to 5"}
+  - {name: T_5, type: Real, causality: parameter, variability: fixed, start: 1.0, unit: s, description: "duration of the segment from waypoint 5 to 6"}
+  - {name: T_6, type: Real, causality: parameter, variability: fixed, start: 1.0, unit: s, description: "duration of the segment from waypoint 6 to 7"}
+  - {name: acceleration, type: Real, causality: parameter, variability: fixed, start: 3.0e-4, unit: m/s2, description: "acceleration and deceleration of each trapezoidal segment (ch. 3.6.2)"}
   - {name: L1, type: Real, causality: parameter, variability: fixed, start: 0.000425, unit: m, description: "manipulator first out-of-plane joint beam (table 3.2)"}
   - {name: L2, type: Real, causality: parameter, variability: fixed, start: 0.0015, unit: m, description: "manipulator in-plane joint beam (table 3.2)"}
   - {name: L3, type: Real, causality: parameter, variability: fixed, start: 0.000425, unit: m, description: "manipulator second out-of-plane joint beam (table 3.2)"}
@@ -48,9 +48,9 @@ variables:
   - {name: Lh, type: Real, causality: parameter, variability: fixed, start: 0.0005055, unit: m, description: "manipulator platform centre to platform edge (table 3.2)"}
   - {name: a, type: Real, causality: parameter, variability: fixed, start: 3e-05, unit: m, description: "manipulator slider thickness (table 3.2)"}
   - {name: gamma, type: Real, causality: parameter, variability: fixed, start: 0.85, description: "characteristic radius factor (table 3.2)"}
-  - {name: phi_1, type: Real, causality: parameter, variability: fixed, start: 1.5707963267948966, unit: rad, description: "direction of limb 1 (table 3.2)"}
-  - {name: phi_2, type: Real, causality: parameter, variability: fixed, start: 3.6651914291880923, unit: rad, description: "direction of limb 2 (table 3.2)"}
-  - {name: phi_3, type: Real, causality: parameter, variability: fixed, start: 5.759586531581287, unit: rad, description: "direction of limb 3 (table 3.2)"}
+  - {name: phi1, type: Real, causality: parameter, variability: fixed, start: 1.5707963267948966, unit: rad, description: "direction of limb 1 (table 3.2)"}
+  - {name: phi2, type: Real, causality: parameter, variability: fixed, start: 3.6651914291880923, unit: rad, description: "direction of limb 2 (table 3.2)"}
+  - {name: phi3, type: Real, causality: parameter, variability: fixed, start: 5.759586531581287, unit: rad, description: "direction of limb 3 (table 3.2)"}
   - {name: limb, type: Integer, causality: parameter, variability: fixed, start: 1, description: "limb (1 .. 3) whose motor this drive feeds"}
   - {name: tooth, type: Real, causality: parameter, variability: fixed, start: 2.0e-5, unit: m, description: "tooth travel of the motor (slider advance per drive cycle)"}
   - {name: I_m, type: Real, causality: parameter, variability: fixed, start: 0.485, unit: A, description: "current at which a set reaches the tooth root under the load (the thesis's Vm; set it from the ThermalActuator)"}

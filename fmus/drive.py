@@ -1,0 +1,213 @@
+"""Python face of the Drive model: the linear-motor drive signals of ch. 5.2 (eqs 5.1-5.7,
+figs 5.2-5.8) along a platform trajectory (ch. 3.6.2), over the same compiled C core as the FMU
+(`fmus/c/models/drive/core.c`, functions `dr_*`, linking the manipulator's inverse kinematics).
+
+Current mapping (see core.h): the thesis's triangular voltages with levels Vm (impactor at the
+tooth root) and Vc (first contact) become triangular currents with levels I_m and I_c; eqs 5.1-5.7
+only use the instants a linear ramp crosses those levels, so they hold unchanged.
+
+The signals are functions of the cycle phase psi = (x_cmd - x_cmd(0)) / tooth, so the drive
+frequency is v / tooth at every speed and the last cycle is the partial one the remaining travel
+needs. At psi = 0 sets 2 and 4 are seated (I_m), sets 1 and 3 at first contact (I_c).
+"""
+from __future__ import annotations
+
+import ctypes
+import math
+from dataclasses import dataclass, field
+from functools import lru_cache
+from typing import NamedTuple
+
+import numpy as np
+
+from ligafab.fmus import build
+from ligafab.fmus._native import MessageSink
+from ligafab.fmus.manipulator import (ACCEL_3_6_2, DURATIONS_3_6_2, WAYPOINTS_3_6_2, Mechanism,
+                                      _CMech)
+
+MAX_WAYPOINTS = 8
+SEQUENCES = {"two_pairs": 0, "four_pairs": 1, "four_pairs_backward": 2}
+
+_DBL_P = ctypes.POINTER(ctypes.c_double)
+_INT_P = ctypes.POINTER(ctypes.c_int)
+_NOUT = 12  # DR_NOUT
+
+
+class _CParams(ctypes.Structure):
+    _fields_ = [("n_waypoints", ctypes.c_int),
+                ("waypoints", ctypes.c_double * (3 * MAX_WAYPOINTS)),
+                ("durations", ctypes.c_double * (MAX_WAYPOINTS - 1)),
+                ("accel", ctypes.c_double), ("mech", _CMech), ("limb", ctypes.c_int),
+                ("tooth", ctypes.c_double), ("I_m", ctypes.c_double), ("I_c", ctypes.c_double),
+                ("sequence", ctypes.c_int)]
+
+
+@dataclass(frozen=True)
+class DriveParams:
+    """Drive parameters (defaults: the 3.6.2 trajectory, limb 1, 20 um teeth)."""
+    waypoints: tuple = WAYPOINTS_3_6_2
+    durations: tuple = DURATIONS_3_6_2
+    acceleration: float = ACCEL_3_6_2
+    mech: Mechanism = field(default_factory=Mechanism)
+    limb: int = 1
+    tooth: float = 20e-6
+    I_m: float = 0.485
+    I_c: float = 0.2
+    sequence: str = "four_pairs_backward"
+
+    def _c(self) -> _CParams:
+        wp = np.asarray(self.waypoints, dtype=float)
+        if wp.ndim != 2 or wp.shape[1] != 3 or not 1 <= wp.shape[0] <= MAX_WAYPOINTS:
+            raise ValueError(f"waypoints: expected 1 .. {MAX_WAYPOINTS} points (X, Y, Z), got shape "
+                             f"{wp.shape}")
+        if not np.all(np.isfinite(wp)):
+            raise ValueError("waypoints: must be finite")
+        dur = np.asarray(self.durations, dtype=float).reshape(-1)
+        if dur.size != wp.shape[0] - 1:
+            raise ValueError(f"durations: expected {wp.shape[0] - 1} values, got {dur.size}")
+        if self.sequence not in SEQUENCES:
+            raise ValueError(f"sequence = {self.sequence!r}: allowed {sorted(SEQUENCES)}")
+        if not isinstance(self.limb, int) or isinstance(self.limb, bool):
+            raise ValueError(f"limb = {self.limb!r}: must be 1, 2 or 3")
+        for name in ("acceleration", "tooth", "I_m", "I_c"):
+            if not isinstance(getattr(self, name), (int, float)):
+                raise ValueError(f"{name} = {getattr(self, name)!r}: must be a number")
+        p = _CParams()
+        p.n_waypoints = wp.shape[0]
+        for k, value in enumerate(wp.reshape(-1)):
+            p.waypoints[k] = value
+        for k, value in enumerate(dur):
+            p.durations[k] = value
+        p.accel = float(self.acceleration)
+        p.mech = self.mech._c()
+        p.limb = self.limb
+        p.tooth = float(self.tooth)
+        p.I_m = float(self.I_m)
+        p.I_c = float(self.I_c)
+        p.sequence = SEQUENCES[self.sequence]
+        return p
+
+
+class DriveSignals(NamedTuple):
+    t: np.ndarray
+    I: np.ndarray          # (n, 4) set currents (A)
+    x_cmd: np.ndarray      # commanded slider position, inward displacement s (m)
+    v_cmd: np.ndarray      # its rate (m/s)
+    Q: np.ndarray          # (n, 3) commanded platform position (m)
+    direction: np.ndarray  # +1 / -1 / 0 (int)
+    f_drive: np.ndarray    # drive frequency (Hz)
+    psi: np.ndarray        # cycles run
+
+
+@lru_cache(maxsize=1)
+def _lib() -> ctypes.CDLL:
+    lib = build.library()
+    lib.dr_duty_phase.restype = ctypes.c_int
+    lib.dr_duty_phase.argtypes = [ctypes.c_double] * 6 + [_DBL_P] * 4 + [ctypes.c_void_p]
+    lib.dr_ideal.restype = ctypes.c_int
+    lib.dr_ideal.argtypes = [ctypes.c_double, ctypes.c_double, _DBL_P, _DBL_P, ctypes.c_void_p]
+    lib.dr_currents_batch.restype = ctypes.c_int
+    lib.dr_currents_batch.argtypes = [ctypes.c_size_t, _DBL_P, _INT_P, ctypes.c_double,
+                                      ctypes.c_double, ctypes.c_int, _DBL_P, ctypes.c_void_p]
+    lib.dr_evaluate.restype = ctypes.c_int
+    lib.dr_evaluate.argtypes = [ctypes.POINTER(_CParams), ctypes.c_size_t, _DBL_P, _DBL_P, _INT_P,
+                                ctypes.c_void_p]
+    lib.dr_check.restype = ctypes.c_int
+    lib.dr_check.argtypes = [ctypes.POINTER(_CParams), ctypes.c_void_p]
+    return lib
+
+
+def _call(name: str, *args) -> None:
+    sink = MessageSink()
+    status = getattr(_lib(), name)(*args, sink.ref)
+    sink.raise_or_warn(status, stacklevel=4)
+
+
+def _num(name: str, value) -> float:
+    if not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ValueError(f"{name} = {value!r}: must be a finite number")
+    return float(value)
+
+
+def duty_phase(Vm1: float, Vc1: float, s1: float, Vm2: float, Vc2: float, s2: float):
+    """Eqs 5.1-5.7 for two adjacent sets: (duty1, duty2, phase2_deg, period_s)."""
+    vals = [_num(n, v) for n, v in zip(("Vm1", "Vc1", "s1", "Vm2", "Vc2", "s2"),
+                                       (Vm1, Vc1, s1, Vm2, Vc2, s2))]
+    outs = [ctypes.c_double() for _ in range(4)]
+    _call("dr_duty_phase", *vals, *[ctypes.byref(o) for o in outs])
+    return tuple(o.value for o in outs)
+
+
+def ideal_duty_phase(I_m: float, I_c: float) -> tuple[float, float]:
+    """Ideal case of eqs 5.1-5.7: (duty = I_m/(2 (I_m - I_c)), phase = 180 deg); needs I_m >= 2 I_c."""
+    duty, phase = ctypes.c_double(), ctypes.c_double()
+    _call("dr_ideal", _num("I_m", I_m), _num("I_c", I_c), ctypes.byref(duty), ctypes.byref(phase))
+    return duty.value, phase.value
+
+
+def frequency(v, tooth: float):
+    """Drive frequency |v| / tooth (ch. 5.2.2)."""
+    tooth = _num("tooth", tooth)
+    if tooth <= 0:
+        raise ValueError(f"tooth = {tooth!r}: must be > 0")
+    return np.abs(np.asarray(v, dtype=float)) / tooth
+
+
+def currents(psi, I_m: float, I_c: float, sequence: str = "four_pairs", direction=None) -> np.ndarray:
+    """The four set currents (n, 4) at cycle phases psi (see the module docstring)."""
+    if sequence not in SEQUENCES:
+        raise ValueError(f"sequence = {sequence!r}: allowed {sorted(SEQUENCES)}")
+    p = np.ascontiguousarray(np.asarray(psi, dtype=float).reshape(-1))
+    d = None
+    if direction is not None:
+        d = np.ascontiguousarray(np.broadcast_to(np.asarray(direction, dtype=np.intc), p.shape))
+    out = np.empty((p.size, 4))
+    _call("dr_currents_batch", p.size, p.ctypes.data_as(_DBL_P),
+          None if d is None else d.ctypes.data_as(_INT_P), _num("I_m", I_m), _num("I_c", I_c),
+          SEQUENCES[sequence], out.ctypes.data_as(_DBL_P))
+    return out
+
+
+def check(params: DriveParams) -> None:
+    """Validate the parameters (ValueError naming the parameter)."""
+    c = params._c()
+    _call("dr_check", ctypes.byref(c))
+
+
+def signals(params: DriveParams, t) -> DriveSignals:
+    """Drive outputs at the times t (processed in order; the direction held while the command
+    rests is that of the last motion), one C call."""
+    ta = np.ascontiguousarray(np.asarray(t, dtype=float).reshape(-1))
+    if not np.all(np.isfinite(ta)):
+        raise ValueError("t: must be finite")
+    c = params._c()
+    out = np.empty((ta.size, _NOUT))
+    last = ctypes.c_int(1)
+    _call("dr_evaluate", ctypes.byref(c), ta.size, ta.ctypes.data_as(_DBL_P),
+          out.ctypes.data_as(_DBL_P), ctypes.byref(last))
+    return DriveSignals(t=ta, I=out[:, 0:4].copy(), x_cmd=out[:, 4].copy(), v_cmd=out[:, 5].copy(),
+                        Q=out[:, 6:9].copy(), direction=out[:, 9].astype(int),
+                        f_drive=out[:, 10].copy(), psi=out[:, 11].copy())
+
+
+def plot(sig: DriveSignals, ax=None, title: str | None = "Drive signals (ch. 5.2)"):
+    """Plot the four set currents and the commanded slider position; returns the figure."""
+    import matplotlib
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        fig, (ax, ax2) = plt.subplots(2, 1, sharex=True, figsize=(8, 5))
+    else:
+        fig, ax2 = ax.figure, ax.twinx()
+    for k in range(4):
+        ax.plot(sig.t, sig.I[:, k], lw=0.8, label=f"I_{k + 1}")
+    ax.set_ylabel("current (A)")
+    ax.legend(loc="upper right", ncol=4, fontsize="small")
+    ax2.plot(sig.t, sig.x_cmd * 1e6, color="k", lw=1.0)
+    ax2.set_ylabel("x_cmd (um)")
+    ax2.set_xlabel("t (s)")
+    if title:
+        ax.set_title(title)
+    fig.tight_layout()
+    return fig
