@@ -19,6 +19,7 @@ from ligafab.layout import params as P
 from ligafab.layout.geom import Cell, Text, mirror_x, mirror_y, rect, wedge_margin
 
 ANCHOR = ("L1", "L2")     # anchored to the substrate: L2 over L1 of the same outline
+DOC = "DOC"               # documentation layer (not a mask): waiver zones
 
 
 # --------------------------------------------------------------------------------- actuator
@@ -237,14 +238,29 @@ def motor(m: P.MotorParams) -> Cell:
     for x in m.cap_x:
         c.place(cp, (x, 0.0))
     cells = {-1: actuator(m.actuator), +1: actuator(m.reverse)}
+    zone = engagement_zone(m.actuator)
     for x, d in zip(m.set_x, m.set_dir):
-        c.place(cells[d], (x, 0.0))
-        c.place(cells[d], (x, 0.0), x_reflection=True)
+        for flip in (False, True):
+            c.place(cells[d], (x, 0.0), x_reflection=flip)
+            c.place(zone, (x, 0.0), x_reflection=flip)
     x_end = s.prismatic_length + s.length
     sp = support(m.support, s.width / 2)
     c.place(sp, (x_end, 0.0))
     c.place(sp, (x_end, 0.0), x_reflection=True)
     _wiring(c, m, x_end)
+    return c
+
+
+def engagement_zone(p: P.ActuatorParams) -> Cell:
+    """Documentation-layer box over the impactor-to-slider rest clearance (not a mask).
+
+    DRC waivers can name it (cell ENGAGE): the rest gap comes from the actuator model
+    (motor.engagement_gap) and may be narrower than the L2 minimum space.
+    """
+    c = Cell(P._key((p.impactor_length, p.slider_half_width, p.engagement_gap), "ENGAGE"))
+    y0 = p.slider_half_width - 1.0
+    c.rect(DOC, -p.impactor_length / 2, y0, p.impactor_length / 2,
+           p.slider_half_width + p.engagement_gap + 1.0)
     return c
 
 

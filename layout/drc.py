@@ -125,8 +125,12 @@ def load_deck(path=None) -> Deck:
                              allowed=f"a {dim} with units") from None
     enc = tuple((e["outer"], e["inner"], q(e["min"], "length", "enclosure.min") * 1e6,
                  e.get("what", "")) for e in data.get("enclosure", ()))
-    waivers = tuple(data.get("waivers", ()))
+    waivers = tuple(dict(w) for w in (data.get("waivers") or ()))
     for i, w in enumerate(waivers):
+        if "at_least" in w:
+            dim = "angle" if w.get("check") in ("angle", "notch") else "length"
+            w["_at_least"] = q(w["at_least"], dim, f"waivers[{i}].at_least") * (
+                1e6 if dim == "length" else 180 / math.pi)
         if not w.get("reason"):
             raise InputError("a waiver needs a reason", file=str(path), field=f"waivers[{i}]",
                              allowed="reason: text")
@@ -235,6 +239,8 @@ def _waive(violations, deck, layout, top, dbu) -> list:
         reason = None
         for w, regions in boxes:
             if w.get("check", "*") not in ("*", v.check) or w.get("layer", "*") not in ("*", v.layer):
+                continue
+            if w.get("_at_least") is not None and v.value < w["_at_least"]:
                 continue
             if any(x0 <= v.x <= x1 and y0 <= v.y <= y1 for x0, y0, x1, y1 in regions):
                 reason = " ".join(str(w["reason"]).split())

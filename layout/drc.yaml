@@ -10,7 +10,16 @@ enclosure:
   - {outer: L2, inner: L3, min: 5 um, what: L3 joints and cap anchors on their L2 blocks and posts}
   - {outer: L4, inner: L3, min: 5 um, what: L4 caps and platform arms over their L3 anchors/joints}
 # Waivers: {check: width|space|enclosure|angle|notch|grid|"*", layer: L1..L4|"*",
-#           cell: <cell-name prefix, any depth> or region: [x0, y0, x1, y1] (um, die), reason: why}
-# The shipped die needs none: saw-tooth tips and roots carry a tip flat (motor.tip_flat) instead
-# of being waived, and the label font passes the rules at its size.
-waivers: []
+#           cell: <cell-name prefix, any depth> or region: [x0, y0, x1, y1] (um, die),
+#           at_least: <value> (waive only markers measuring at least this), reason: why}
+# Saw-tooth tips and roots carry a tip flat (motor.tip_flat) instead of being waived.
+waivers:
+  - check: space
+    layer: L2
+    cell: ENGAGE
+    at_least: 4.99 um
+    reason: >-
+      Impactor-to-slider rest clearance (motor.engagement_gap = 5 um) is set by the actuator
+      model: with 10.5 um the contact current rises so that the 0.30 A drive no longer reaches
+      2 I_c (eqs 5.5-5.7). The 5 um AZ9245 wall between impactor and slider teeth (22 um mold,
+      aspect ratio 4.4) needs process sign-off; the check still fires below 4.99 um.

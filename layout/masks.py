@@ -36,8 +36,15 @@ def build(design):
     return dev, cells.build_die(dev)
 
 
+DOC_LAYER = (100, 0)   # documentation shapes (waiver zones) in the combined GDS only
+
+
 def layer_map(dev) -> dict:
-    return {m.name: (m.gds_layer, m.gds_datatype) for m in dev.layers}
+    out = {m.name: (m.gds_layer, m.gds_datatype) for m in dev.layers}
+    if DOC_LAYER in out.values():
+        raise LigafabError(f"GDS layer {DOC_LAYER[0]}/{DOC_LAYER[1]} is reserved for documentation")
+    out[cells.DOC] = DOC_LAYER
+    return out
 
 
 def _sha(path: Path) -> str:

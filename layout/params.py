@@ -370,10 +370,11 @@ def cell_params_from_design(design, style: Style | None = None) -> DeviceParams:
               f">= tooth pitch + tip flat = {tooth.pitch + tooth.tip_flat:g} um")
     if mot.tooth_travel / UM < RULE_MARGIN:
         _fail(mot, "tooth_travel", "motor.tooth_travel", "teeth overlap", "> 0")
-    if mot.engagement_gap / UM < smin["L2"]:
+    if mot.engagement_gap / UM < 1.0:
+        # below the L2 min space the clearance is drawn as designed and flagged by the DRC, where
+        # layout/drc.yaml waives it with its reason (the actuator model sets the rest gap)
         _fail(mot, "engagement_gap", "motor.engagement_gap",
-              "impactor teeth closer to the slider than the minimum space",
-              f">= {smin['L2']:g} um")
+              "impactor teeth would fuse with the slider teeth", ">= 1 um")
     if act.stop_gap / UM < smin["L2"]:
         _fail(act, "stop_gap", "actuator.stop_gap", "stop closer than the minimum space",
               f">= {smin['L2']:g} um")

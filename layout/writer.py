@@ -126,9 +126,13 @@ def write_png(lib: gdstk.Library, path, colors: dict, size: int = 1200) -> None:
 # --------------------------------------------------------------------------------- reading
 
 def read_gds(path) -> dict:
-    """Cells of a GDS file as plain data: name -> {"shapes": {(layer, dt): [array um]},
-    "refs": [(name, (x, y), rotation rad, x_reflection)]}, plus "__top__" and "__unit__"."""
-    lib = gdstk.read_gds(str(path), unit=UNIT)
+    """Cells of a GDS file as plain data (see `library_data`)."""
+    return library_data(gdstk.read_gds(str(path), unit=UNIT))
+
+
+def library_data(lib) -> dict:
+    """name -> {"shapes": {(layer, dt): [array um]}, "refs": [(name, (x, y), rotation rad,
+    x_reflection)]}, plus "__top__" (top cell names)."""
     out = {}
     for c in lib.cells:
         shapes = {}
@@ -138,7 +142,6 @@ def read_gds(path) -> dict:
                  float(r.rotation or 0.0), bool(r.x_reflection)) for r in c.references]
         out[c.name] = {"shapes": shapes, "refs": refs}
     out["__top__"] = [c.name for c in lib.top_level()]
-    out["__unit__"] = lib.unit
     return out
 
 

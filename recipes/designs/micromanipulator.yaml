@@ -24,7 +24,7 @@ actuator:
   impactor: {length: 150 um, width: 60 um}
   stop_gap: 15 um             # clearance between impactor head and stop
   bond_pad: {size: 150 um}
-  drive_current: 0.30 A       # current at which the impactor reaches the tooth bottom
+  drive_current: 0.40 A       # current at which the impactor reaches the tooth bottom (verify: 0.30 A never reached it as plated)
 
 # Saw-toothed linear motor (ch. 3.1.2, 3.4, 5.2.1).
 motor:
@@ -39,7 +39,7 @@ motor:
   dimple: {size: 20 um, pitch: 400 um}
   support_beam: {length: 800 um, width: 12 um, folds: 2}   # 12 um: clears the 10 um rule after rotation
   cap: {length: 600 um, width: 200 um, anchor: 150 um}
-  engagement_gap: 10.5 um           # impactor-to-tooth clearance at rest (>= the 10 um min space of L2)
+  engagement_gap: 5 um              # impactor-to-tooth clearance at rest
   pads: 6
 
 # Pseudo-rigid-body mechanism (table 3.2; PRRRR limbs at phi = 90/210/330 deg).

@@ -1,0 +1,118 @@
+"""As-drawn geometry read back from a written GDS, for the models (SI floats).
+
+    measure(gds_path_or_library, layers=None) -> dict
+
+Measures in the cells' own frames (cell names carry their kind: ACT_, VBEAM_, SLIDER_, LIMB_,
+PLATFORM_, ARM_), so the values are what the mask draws, independent of the die rotation:
+
+    beam_length   V-beam length along the centre line, anchor face to anchor face (m)
+    beam_width    perpendicular width of an arm (m)           beta  arm offset angle (rad)
+    n_pairs       V-beams sharing the two anchors
+    tooth_angle   wedge angle theta of the slider teeth, tan(theta) = travel / depth (rad)
+    tooth_travel  slider advance per tooth, the run of a sloped face (m); tooth_depth (m)
+    L1, L2, L3    free lengths of the out-of-plane joint at the motor, in-plane joint, and
+                  out-of-plane joint at the platform (m); Lg rigid block; Lh platform centre to
+                  the joint (m); ip_width, ip_count the in-plane joint beams
+    platform_size platform edge (m); phi limb angles (rad); frame_size die frame outer edge (m)
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+UM = 1e-6
+
+
+def _cells(source):
+    from ligafab.layout import writer
+    if isinstance(source, dict):
+        return source
+    if hasattr(source, "cells") and hasattr(source, "top_level"):
+        return writer.library_data(source)
+    return writer.read_gds(source)
+
+
+def _one(cells, prefix):
+    names = sorted(n for n in cells if not n.startswith("__") and n.startswith(prefix))
+    if not names:
+        raise ValueError(f"no {prefix}* cell in the GDS")
+    return names[0], cells[names[0]]
+
+
+def _bbox(p):
+    return float(p[:, 0].min()), float(p[:, 1].min()), float(p[:, 0].max()), float(p[:, 1].max())
+
+
+def measure(source, layers=None) -> dict:
+    """Measure the drawn dimensions (SI). `layers` maps process layer -> (layer, datatype)."""
+    gl = {"L1": (1, 0), "L2": (2, 0), "L3": (3, 0), "L4": (4, 0)}
+    if layers is not None:
+        gl = layers if isinstance(layers, dict) else {m.name: (m.gds_layer, m.gds_datatype)
+                                                      for m in getattr(layers, "layers", layers)}
+    cells = _cells(source)
+    out = {}
+
+    # V-beam: the right arm's long edges give beta and the width
+    _, vb = _one(cells, "VBEAM_")
+    arms = vb["shapes"][gl["L2"]]
+    arm = max(arms, key=lambda p: p[:, 0].max())
+    e = np.roll(arm, -1, axis=0) - arm
+    lengths = np.hypot(e[:, 0], e[:, 1])
+    long_edges = np.argsort(lengths)[-2:]
+    i = long_edges[0]
+    d = e[i] / lengths[i]
+    beta = math.atan2(abs(d[1]), abs(d[0]))
+    j = long_edges[1]
+    normal = np.array([-d[1], d[0]])
+    width = abs(float(np.dot(arm[j] - arm[i], normal)))
+    name, act = _one(cells, "ACT_")
+    polys = act["shapes"][gl["L2"]]
+    left = min(polys, key=lambda p: p[:, 0].min())
+    right = max(polys, key=lambda p: p[:, 0].max())
+    gap = right[:, 0].min() - left[:, 0].max()
+    out["beam_length"] = gap / math.cos(beta) * UM
+    out["beam_width"] = width * UM
+    out["beta"] = beta
+    out["n_pairs"] = sum(1 for r in act["refs"] if r[0].startswith("VBEAM_"))
+
+    # saw teeth: sloped edges of the slider outline
+    _, sl = _one(cells, "SLIDER_")
+    body = max(sl["shapes"][gl["L2"]], key=len)
+    e = np.roll(body, -1, axis=0) - body
+    sloped = e[(np.abs(e[:, 0]) > 1e-6) & (np.abs(e[:, 1]) > 1e-6)]
+    if len(sloped) == 0:
+        raise ValueError("the slider has no sloped tooth faces")
+    dx, dy = np.median(np.abs(sloped[:, 0])), np.median(np.abs(sloped[:, 1]))
+    out["tooth_travel"] = float(dx) * UM
+    out["tooth_depth"] = float(dy) * UM
+    out["tooth_angle"] = math.atan2(dx, dy)
+    out["n_teeth_faces"] = int(len(sloped))
+
+    # limb: L4 arm end, the two wide L2 blocks, the prismatic joint at the motor origin
+    _, limb = _one(cells, "LIMB_")
+    l4 = limb["shapes"][gl["L4"]]
+    Lh = max(p[:, 0].max() for p in l4)
+    blocks = [_bbox(p) for p in limb["shapes"][gl["L2"]]]
+    widest = max(b[3] - b[1] for b in blocks)
+    wide = sorted(b for b in blocks if b[3] - b[1] > 0.99 * widest)
+    thin = [b for b in blocks if b[3] - b[1] < 0.5 * widest]
+    (a0, _, a1, _), (b0, _, b1, _) = wide[0], wide[1]
+    _, arm_cell = _one(cells, "ARM_")
+    P = next(r[1][0] for r in arm_cell["refs"] if r[0].startswith("MOTOR_"))
+    out.update(Lh=Lh * UM, L3=(a0 - Lh) * UM, Lg=(a1 - a0) * UM, L2=(b0 - a1) * UM,
+               L1=(P - b1) * UM, P=P * UM, ip_count=len(thin),
+               ip_width=(min(b[3] - b[1] for b in thin) * UM) if thin else 0.0,
+               block_width=widest * UM)
+
+    _, plat = _one(cells, "PLATFORM_")
+    x0, y0, x1, y1 = _bbox(plat["shapes"][gl["L4"]][0])
+    out["platform_size"] = (x1 - x0) * UM
+    tops = cells.get("__top__", [])
+    if tops:
+        top = cells[tops[0]]
+        out["phi"] = tuple(sorted(r[2] % (2 * math.pi) for r in top["refs"] if r[0].startswith("ARM_")))
+        frame = [_bbox(p) for p in top["shapes"].get(gl["L1"], [])]
+        if frame:
+            out["frame_size"] = (max(b[2] for b in frame) - min(b[0] for b in frame)) * UM
+    return out
