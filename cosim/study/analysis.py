@@ -123,58 +123,65 @@ def _yield_by_input(study, rows, X, bins: int = 8) -> dict:
 
 
 def plots(summary: dict, rows: list[dict], folder) -> list[str]:
-    """yield_vs_<input>.png per varied quantity and margin_<target>.png per target (Agg, no timestamps)."""
+    """yield_vs_inputs.png (one panel per varied quantity, Wilson 95 % bars) and margins.png (one
+    histogram per target); Agg backend, no timestamps in the files."""
+    import io
+    from pathlib import Path
+
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from pathlib import Path
 
     from ligafab.atomic import write_bytes
-    import io
 
     folder = Path(folder)
     written = []
 
+    def panels(n):
+        cols = min(3, n)
+        rows_ = int(math.ceil(n / cols))
+        fig, axes = plt.subplots(rows_, cols, figsize=(4.2 * cols, 3.1 * rows_), squeeze=False)
+        for ax in axes.flat[n:]:
+            ax.axis("off")
+        return fig, list(axes.flat)
+
     def save(fig, name):
+        fig.tight_layout()
         buf = io.BytesIO()
-        fig.savefig(buf, format="png", dpi=90, metadata={"Software": None})
+        fig.savefig(buf, format="png", dpi=80, metadata={"Software": None})
         plt.close(fig)
         write_bytes(folder / name, buf.getvalue())
         written.append(name)
 
-    for p, entries in summary["yield_by_input"].items():
-        pts = [e for e in entries if e["n"]]
-        if not pts:
-            continue
-        fig, ax = plt.subplots(figsize=(5, 3.4))
-        xs = np.array([e["value"] for e in pts], dtype=float)
-        ys = np.array([e["yield"] for e in pts], dtype=float)
-        lo = ys - np.array([e["ci95"][0] for e in pts])
-        hi = np.array([e["ci95"][1] for e in pts]) - ys
-        ax.errorbar(xs, ys, yerr=[lo, hi], marker="o", capsize=3)
-        ax.set_ylim(-0.02, 1.02)
-        ax.set_xlabel(f"{p} (SI)")
-        ax.set_ylabel("yield (95 % Wilson)")
-        ax.set_title(f"yield vs {p}", fontsize=9)
-        ax.grid(alpha=0.3)
-        fig.tight_layout()
-        save(fig, f"yield_vs_{_safe(p)}.png")
+    series = [(p, [e for e in entries if e["n"]]) for p, entries in summary["yield_by_input"].items()]
+    series = [(p, pts) for p, pts in series if pts]
+    if series:
+        fig, axes = panels(len(series))
+        for ax, (p, pts) in zip(axes, series):
+            xs = np.array([e["value"] for e in pts], dtype=float)
+            ys = np.array([e["yield"] for e in pts], dtype=float)
+            lo = np.clip(ys - np.array([e["ci95"][0] for e in pts]), 0, None)
+            hi = np.clip(np.array([e["ci95"][1] for e in pts]) - ys, 0, None)
+            ax.errorbar(xs, ys, yerr=[lo, hi], marker="o", capsize=3)
+            ax.set_ylim(-0.02, 1.02)
+            ax.set_xlabel(f"{p} (SI)", fontsize=8)
+            ax.set_ylabel("yield (95 % Wilson)", fontsize=8)
+            ax.grid(alpha=0.3)
+        save(fig, "yield_vs_inputs.png")
 
+    hists = []
     for t in sorted(summary["margins"]):
         m = np.array([_num(r["margins"].get(t)) for r in rows])
         m = m[np.isfinite(m)]
-        if m.size == 0:
-            continue
-        fig, ax = plt.subplots(figsize=(5, 3.4))
-        ax.hist(m, bins=min(40, max(5, int(math.sqrt(m.size)))), color="#4477aa")
-        ax.axvline(0.0, color="#cc3311", lw=1)
-        ax.set_xlabel(f"margin of {t} (>= 0 passes)")
-        ax.set_ylabel("samples")
-        ax.set_title(f"{t}: {np.mean(m >= 0) * 100:.1f} % pass", fontsize=9)
-        fig.tight_layout()
-        save(fig, f"margin_{_safe(t)}.png")
+        if m.size:
+            hists.append((t, m))
+    if hists:
+        fig, axes = panels(len(hists))
+        for ax, (t, m) in zip(axes, hists):
+            ax.hist(m, bins=min(40, max(5, int(math.sqrt(m.size)))), color="#4477aa")
+            ax.axvline(0.0, color="#cc3311", lw=1)
+            ax.set_xlabel(f"margin of {t} (>= 0 passes)", fontsize=8)
+            ax.set_ylabel("samples", fontsize=8)
+            ax.set_title(f"{t}: {np.mean(m >= 0) * 100:.1f} % pass", fontsize=9)
+        save(fig, "margins.png")
     return written
-
-
-def _safe(text: str) -> str:
-    return "".join(c if c.isalnum() or c in "-_" else "_" for c in text)

@@ -246,7 +246,11 @@ def format_like(si_value, template):
     unit = str(template).strip().split(None, 1)[1] if " " in str(template).strip() else None
     if unit is None:
         return float(si_value)
-    return format_si(si_value, unit, digits=12)
+    # 12 significant digits is what the loader keeps (sample values are rounded so); angles are not
+    # rounded by the loader, and a degree value needs 15 digits to give the same radians back.
+    from ligafab.process.units import UREG
+    digits = 15 if str(UREG.Quantity(1.0, unit).to_base_units().units) in ("rad", "radian") else 12
+    return format_si(si_value, unit, digits=digits)
 
 
 def design_text_with(design_text: str, overrides: dict, header: str) -> str:
