@@ -370,9 +370,10 @@ def trajectory_3_6_2(dt: float = 1e-3):
     if not (isinstance(dt, (int, float)) and math.isfinite(dt) and 0 < dt <= 1):
         raise ValueError(f"dt = {dt!r}: must be in (0, 1] s")
     total = sum(DURATIONS_3_6_2)
-    t = np.linspace(0.0, total, int(round(total / dt)) + 1)
+    grid = np.linspace(0.0, total, int(round(total / dt)) + 1)
     knots = np.cumsum((0.0,) + DURATIONS_3_6_2)
-    t = np.unique(np.concatenate([t, knots]))
+    near = np.min(np.abs(grid[:, None] - knots[None, :]), axis=1) < 1e-6 * dt
+    t = np.unique(np.concatenate([grid[~near], knots]))   # the knots replace grid points on them
     Q, Qd, Qdd = trajectory(WAYPOINTS_3_6_2, DURATIONS_3_6_2, ACCEL_3_6_2, t)
     return t, Q, Qd, Qdd
 
