@@ -314,16 +314,22 @@ static int writable(lf_instance *inst, const lf_var_info *info, const char *fn)
     return LFI_OK;
 }
 
+static int arrays_missing(lf_instance *inst, const unsigned int vr[], const void *values, const char *fn)
+{
+    if (vr != NULL && values != NULL)
+        return 0;
+    lf_inst_log(inst, LFI_ERROR, "%s: NULL value reference or value array", fn);
+    return 1;
+}
+
 /* Shared frame of the getters: checks every reference first, refreshes once if needed. */
 static int get_common(lf_instance *inst, const unsigned int vr[], size_t n, const void *values, int type,
                       const char *fn)
 {
     size_t i;
     int refresh_needed = 0, status = LFI_OK;
-    if (n == 0)
-        return LFI_OK;
-    if (vr == NULL || values == NULL)
-        return lf_inst_log(inst, LFI_ERROR, "%s: NULL value reference or value array", fn);
+    if (n == 0 || arrays_missing(inst, vr, values, fn))
+        return n == 0 ? LFI_OK : LFI_ERROR;
     for (i = 0; i < n; i++) {
         const lf_var_info *info;
         if (type == LF_TYPE_REAL && vr[i] == 0)
@@ -374,10 +380,8 @@ static int set_common(lf_instance *inst, const unsigned int vr[], size_t n, cons
                       const char *fn)
 {
     size_t i;
-    if (n == 0)
-        return LFI_OK;
-    if (vr == NULL || values == NULL)
-        return lf_inst_log(inst, LFI_ERROR, "%s: NULL value reference or value array", fn);
+    if (n == 0 || arrays_missing(inst, vr, values, fn))
+        return n == 0 ? LFI_OK : LFI_ERROR;
     for (i = 0; i < n; i++) {
         const lf_var_info *info;
         if (type == LF_TYPE_REAL && vr[i] == 0)
