@@ -41,6 +41,9 @@ DIMENSIONS: dict[str, tuple[str, str]] = {
 _NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 QUANTITY_PATTERN = rf"^\s*{_NUMBER}\s*[^\s\d.+-].*$"
 _QUANTITY_RE = re.compile(rf"^\s*({_NUMBER})\s*(.*?)\s*$")
+_UNIT_CHARS = re.compile(r"^[\w%\s*/^().+-]+$")
+_POWER = re.compile(r"(\^|\*\*)\s*(\(?\s*[-+]?\d{1,2}(?:\.\d{1,3})?(?![\d.])\s*\)?)?")
+MAX_UNIT_LENGTH = 64
 SIGNIFICANT_DIGITS = 12  # strips conversion noise: "20 um" -> 2e-05 exactly
 
 
@@ -75,6 +78,7 @@ def parse_quantity(text: str, dimension: str) -> float:
         if dimension == "dimensionless":
             return tidy(number)
         raise UnitProblem(f"{text!r} has no unit (a {dimension.replace('_', ' ')}, e.g. '{example}')")
+    _check_unit_text(unit)
     try:
         quantity = UREG.Quantity(number, unit)
     except Exception as exc:  # pint raises many types for unknown or malformed units
@@ -96,6 +100,16 @@ def parse_quantity(text: str, dimension: str) -> float:
     if not math.isfinite(value):
         raise UnitProblem(f"{text!r} is out of range")
     return value if dimension == "angle" else tidy(value)
+
+
+def _check_unit_text(unit: str) -> None:
+    """Refuse unit texts pint would take ages on (m**9**9**9) before handing them to pint."""
+    if len(unit) > MAX_UNIT_LENGTH or not _UNIT_CHARS.match(unit):
+        raise UnitProblem(f"{unit[:MAX_UNIT_LENGTH]!r} is not a unit")
+    for match in _POWER.finditer(unit):
+        rest = unit[match.end():].lstrip()
+        if match.group(2) is None or rest.startswith(("^", "**")):
+            raise UnitProblem(f"unit {unit!r}: powers must be plain small numbers (m^2, um^4)")
 
 
 def _snap_to_pi_fraction(radians: float) -> float:

@@ -20,7 +20,8 @@ BASE_PROCESS = parse_process(PROCESS_TEXTS[[d["name"] for d in PROCESS_DOCS].ind
 
 UNITS = ["um", "m", "mm", "nm", "angstrom", "inch", "degC", "K", "degF", "A/m^2", "A/dm^2",
          "mA/cm^2", "g/L", "kg", "mg", "s", "min", "h", "%", "deg", "rad", "GPa", "psi", "cm^2",
-         "um^4", "V", "W", "A", "mJ/cm^2", "m/s^2", "L", "furlong", "um/", "**", "1/0", ""]
+         "um^4", "V", "W", "A", "mJ/cm^2", "m/s^2", "L", "furlong", "um/", "**", "1/0", "",
+         "m**9**9**9", "km^99999999", "(m", "m)", "m^-2", "1e999 m"]
 NUMBERS = st.one_of(st.integers(-10**6, 10**6), st.floats(allow_nan=True, allow_infinity=True),
                     st.sampled_from([0, -1, 1e308, -0.0, 1e-320, 10**400, -(10**400)]))
 SCALARS = st.one_of(

@@ -217,3 +217,23 @@ def test_shipped_process_path_errors():
     with pytest.raises(InputError, match="uv-liga-4layer"):
         shipped_process_path("no-such-recipe")
     assert recipes.shipped_process_path("su8-2layer").name == "su8-2layer.yaml"
+
+
+@pytest.mark.parametrize("text", ["20 m**9**9**9", "20 km^99999999", "20 m^(9**9)", "20 um um",
+                                  "20 " + "m" * 100, "20 m/0", "1e999 um", "20 furlong^2"])
+def test_unit_texts_that_are_refused_quickly(text):
+    from ligafab.process.units import UnitProblem, parse_quantity
+    with pytest.raises(UnitProblem):
+        parse_quantity(text, "length")
+
+
+def test_units_of_every_dimension():
+    from ligafab.process.units import parse_quantity
+    assert parse_quantity("5 degF", "temperature") == pytest.approx(258.15)
+    assert parse_quantity("0.5 A/dm^2", "current_density") == pytest.approx(50.0)
+    assert parse_quantity("10 mA/cm^2", "current_density") == pytest.approx(100.0)
+    assert parse_quantity("1 psi", "pressure") == pytest.approx(6894.757, rel=1e-6)
+    assert parse_quantity("8.908 g/cm^3", "density") == pytest.approx(8908.0)
+    assert parse_quantity("97 %", "dimensionless") == 0.97
+    with pytest.raises(Exception):
+        parse_quantity("3 deg", "dimensionless")  # an angle is not a plain number
