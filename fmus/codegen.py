@@ -636,7 +636,7 @@ def build_description(spec: ModelSpec, source_files: list[str], include_dirs: li
     for d in include_dirs:
         lines.append(f"      <IncludeDirectory name={quoteattr(d)}/>")
     lines.append("    </SourceFileSet>")
-    lines.append('    <Library name="m"/>')
+    lines.append('    <Library name="m" external="true" description="the C math library (libm)"/>')
     lines.append("  </BuildConfiguration>")
     lines.append("</fmiBuildDescription>")
     return "\n".join(lines) + "\n"

@@ -222,3 +222,52 @@ def test_debug_logging_categories():
     assert fs.status_of(lambda: s.setDebugLogging(True, ["noSuchCategory"])) == ERROR
     assert "unknown log category 'noSuchCategory'" in log.messages(ERROR)[-1]
     s.freeInstance()
+
+
+def test_instantiate_refusals_with_a_message():
+    """Model Exchange, FMI 3 event mode and intermediate variables are not offered: NULL + message."""
+    import ctypes
+
+    from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
+    from fmpy.fmi3 import fmi3LogMessageCallback
+
+    messages = []
+    lib2 = ctypes.CDLL(str(fs.library("fixture_lag", 2)))
+    lib2.fmi2Instantiate.restype = ctypes.c_void_p
+    cb = fmi2CallbackFunctions()
+    cb.logger = fmi2CallbackLoggerTYPE(lambda env, name, status, cat, msg: messages.append(msg.decode()))
+    comp = lib2.fmi2Instantiate(b"x", 0, fs.token("fixture_lag", 2).encode(), None, ctypes.byref(cb), 0, 0)
+    assert comp is None and "Model Exchange" in messages[-1]
+
+    lib3 = ctypes.CDLL(str(fs.library("fixture_lag", 3)))
+    lib3.fmi3InstantiateCoSimulation.restype = ctypes.c_void_p
+    log3 = fmi3LogMessageCallback(lambda env, status, cat, msg: messages.append(msg.decode()))
+    tok = fs.token("fixture_lag", 3).encode()
+    inst = lib3.fmi3InstantiateCoSimulation(b"x", tok, None, False, False, True, False, None, ctypes.c_size_t(0),
+                                            None, log3, None)
+    assert inst is None and "eventModeUsed" in messages[-1]
+    vrs = (ctypes.c_uint32 * 1)(1)
+    inst = lib3.fmi3InstantiateCoSimulation(b"x", tok, None, False, False, False, False, vrs, ctypes.c_size_t(1),
+                                            None, log3, None)
+    assert inst is None and "intermediate" in messages[-1]
+
+
+def test_types_without_variables_are_refused():
+    log = fs.Log()
+    s = fs.fmi3_slave("fixture_lag", log)
+    s.enterInitializationMode(startTime=0.0)
+    s.exitInitializationMode()
+    assert fs.status_of(lambda: s.getFloat32([1])) == ERROR
+    assert "has no Float32 variables" in log.messages(ERROR)[-1]
+    s.reset()
+    assert fs.status_of(lambda: s.getFloat64([fs.vr("fixture_lag", "n_sub")])) == ERROR
+    assert "is Integer, not Real" in log.messages(ERROR)[-1]
+    s.freeInstance()
+    log2 = fs.Log()
+    s2 = fs.fmi2_slave("fixture_lag", log2)
+    _init2(s2)
+    assert fs.status_of(lambda: s2.getString([1])) == ERROR
+    s2.reset()
+    assert fs.status_of(lambda: s2.getFMUstate()) == ERROR
+    assert "canGetAndSetFMUstate is false" in log2.messages(ERROR)[-1]
+    s2.freeInstance()
