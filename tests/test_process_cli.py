@@ -132,3 +132,26 @@ def test_console_script_has_no_traceback(tmp_path):
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
     assert "bad.yaml:2" in proc.stderr and "tag" in proc.stderr
+
+
+def test_chart_is_byte_identical(tmp_path, capsys):
+    first, second = tmp_path / "a.png", tmp_path / "b.png"
+    assert run(["plan", "--chart", str(first)], capsys)[0] == 0
+    assert run(["plan", "--chart", str(second)], capsys)[0] == 0
+    assert first.read_bytes() == second.read_bytes()
+
+
+def test_stress_from_recipe_readings(tmp_path, capsys):
+    text = (ROOT / "process" / "uv-liga-4layer.yaml").read_text().replace(
+        "release:\n", "stress_tests:\n  - {layer: L2, strip_lot: A17, K: 0.4, strip_material: nickel,"
+        " U: 5, spread: apart, W: 41.1 mg, time: 60 min}\nrelease:\n", 1)
+    recipe = tmp_path / "r.yaml"
+    recipe.write_text(text)
+    code, out, _ = run(["stress", "--recipe", str(recipe), "--json", str(tmp_path / "s.json")],
+                       capsys)
+    assert code == 0 and "L2 A17" in out and "Faraday thickness for the strip: 5.962 um" in out
+    [row] = json.loads((tmp_path / "s.json").read_text())["readings"]
+    assert row["layer"] == "L2" and row["character"] == "tensile"
+    code, _, err = run(["stress", "--recipe", str(ROOT / "process" / "uv-liga-4layer.yaml")],
+                       capsys)
+    assert code == 2 and "stress_tests" in err
