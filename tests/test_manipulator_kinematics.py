@@ -82,6 +82,23 @@ def test_fk_round_trips():
     assert np.all(Q2[ok2, 2] >= MECH.a)
 
 
+def test_fk_finds_a_pose_for_every_reachable_slider_triple():
+    """Far outside the joint limits too: every slider triple that comes from a reachable point
+    (Z >= a, anywhere in the fig 4.5 prism) gets a pose whose inverse kinematics gives the same
+    sliders back (it may be another assembly mode of the mechanism)."""
+    rng = np.random.default_rng(21)
+    Q = rng.uniform([-MECH.P0, -MECH.P0, MECH.a], [MECH.P0, MECH.P0, MECH.P0], size=(200_000, 3))
+    Q = Q[mp.inverse_kinematics(MECH, Q).reachable]
+    assert len(Q) > 10_000
+    P = mp.inverse_kinematics(MECH, Q).P
+    Qb, ok = mp.forward_kinematics(MECH, P)
+    assert ok.all()
+    back = mp.inverse_kinematics(MECH, Qb)
+    assert back.reachable.all()
+    assert np.abs(back.P - P).max() < 1e-15
+    assert np.all(Qb[:, 2] >= MECH.a)
+
+
 def test_fk_flat_pose_and_mirror_solution():
     Q, ok = mp.forward_kinematics(MECH, [MECH.P0] * 3)
     assert ok.all()

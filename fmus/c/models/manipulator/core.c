@@ -251,7 +251,7 @@ static double maxabs3(const double r[3])
 }
 
 /* Damped Newton on the residual from x (updated in place). Returns 1 when converged. */
-static int fk_newton(const mp_geom *g, double x[3], const double Pin[3])
+static int fk_newton_raw(const mp_geom *g, double x[3], const double Pin[3])
 {
     const double tol = 1e-13 * g->P0;
     double r[3], J[3][3], res;
@@ -282,6 +282,14 @@ static int fk_newton(const mp_geom *g, double x[3], const double Pin[3])
         if (res <= tol) converged = 1;
     }
     return res <= tol;
+}
+
+/* Newton converged to a real pose: sigma = (Z - a)^2 may be negative only by rounding (flat
+ * pose); a root with clearly negative sigma solves the equations with an imaginary Z and does
+ * not count (the search goes on from other starts). */
+static int fk_newton(const mp_geom *g, double x[3], const double Pin[3])
+{
+    return fk_newton_raw(g, x, Pin) && x[2] >= -1e-16;
 }
 
 int mp_fk1_from(const mp_geom *g, const double Pin[3], const double *guess, double Q[3])
@@ -325,15 +333,31 @@ int mp_fk1_from(const mp_geom *g, const double Pin[3], const double *guess, doub
         }
         ok = k > i;
     }
+    /* last resort (far outside the joint limits of figs 4.7-4.10): a grid of starting points
+     * over |X|, |Y| < d with sigma from the mean slider equation */
+    for (i = 0; !ok && i < 49; i++) {
+        const double X0 = g->d * 0.3 * (i % 7 - 3), Y0 = g->d * 0.3 * (i / 7 - 3);
+        double acc = 0;
+        int j, valid = 1;
+        for (j = 0; j < 3; j++) {
+            const double u = X0 * g->cphi[j] + Y0 * g->sphi[j];
+            const double v = X0 * g->sphi[j] - Y0 * g->cphi[j];
+            double R, w;
+            if (v * v >= g->d * g->d) { valid = 0; break; }
+            R = g->c + g->e + sqrt(g->d * g->d - v * v);
+            w = Pin[j] - g->b - g->f - u;
+            acc += R * R - w * w;
+        }
+        if (!valid) continue;
+        x[0] = X0;
+        x[1] = Y0;
+        x[2] = acc / 3 > 0 ? acc / 3 : 0;
+        ok = fk_newton(g, x, Pin);
+    }
     if (!ok)
         return 0;
-    /* sigma = (Z - a)^2 slightly negative only by rounding at the flat pose; clearly negative
-     * means the sliders stand further out than the limbs reach (unreachable). */
-    if (x[2] < 0) {
-        if (x[2] < -1e-16)
-            return 0;
+    if (x[2] < 0)   /* rounding at the flat pose */
         x[2] = 0;
-    }
     Q[0] = x[0] + 0.0;   /* + 0.0: no negative zeros in the outputs */
     Q[1] = x[1] + 0.0;
     Q[2] = g->m.a + sqrt(x[2]);
