@@ -3,7 +3,7 @@
  *
  * It dlopens an FMU's shared library, and repeats CYCLES times: instantiate, set the given start
  * values, initialize, DoStep STEPS times with step size H, read the requested Real outputs,
- * terminate, free. It declares the few FMI types it needs itself (plain C types of the standard
+ * terminate, reset, initialize again with the start values and take one step, terminate, free. It declares the few FMI types it needs itself (plain C types of the standard
  * ABI), independent of ligafab's layer headers.
  *
  * usage: c_master VERSION LIBRARY TOKEN CYCLES STEPS H [r:VR=X | i:VR=N | b:VR=0|1 ...] [-- VR ...]
@@ -94,6 +94,7 @@ static int run2(void *lib, const char *token, int cycles, int steps, double h, c
         (int (*)(void *, const unsigned *, size_t, double *))sym(lib, "fmi2GetReal");
     int (*do_step)(void *, double, double, int) = (int (*)(void *, double, double, int))sym(lib, "fmi2DoStep");
     int (*terminate)(void *) = (int (*)(void *))sym(lib, "fmi2Terminate");
+    int (*reset)(void *) = (int (*)(void *))sym(lib, "fmi2Reset");
     void (*free_instance)(void *) = (void (*)(void *))sym(lib, "fmi2FreeInstance");
     callbacks2_t cb = {logger2, calloc, free, NULL, NULL};
     int c, k, i;
@@ -122,6 +123,13 @@ static int run2(void *lib, const char *token, int cycles, int steps, double h, c
         }
         if (nouts > 0)
             CHECK(get_real(inst, outs, (size_t)nouts, values));
+        CHECK(terminate(inst));
+        /* once more after a reset (start values again), then free */
+        CHECK(reset(inst));
+        CHECK(setup(inst, 0, 0.0, 0.0, 0, 0.0));
+        CHECK(enter(inst));
+        CHECK(exit_(inst));
+        CHECK(do_step(inst, 0.0, h, 1));
         CHECK(terminate(inst));
         free_instance(inst);
         if (c == cycles - 1) {
@@ -155,6 +163,7 @@ static int run3(void *lib, const char *token, int cycles, int steps, double h, c
     int (*do_step)(void *, double, double, bool, bool *, bool *, bool *, double *) =
         (int (*)(void *, double, double, bool, bool *, bool *, bool *, double *))sym(lib, "fmi3DoStep");
     int (*terminate)(void *) = (int (*)(void *))sym(lib, "fmi3Terminate");
+    int (*reset)(void *) = (int (*)(void *))sym(lib, "fmi3Reset");
     void (*free_instance)(void *) = (void (*)(void *))sym(lib, "fmi3FreeInstance");
     int c, k, i;
     for (c = 0; c < cycles; c++) {
@@ -184,6 +193,11 @@ static int run3(void *lib, const char *token, int cycles, int steps, double h, c
         }
         if (nouts > 0)
             CHECK(get_f64(inst, (const uint32_t *)outs, (size_t)nouts, values, (size_t)nouts));
+        CHECK(terminate(inst));
+        CHECK(reset(inst));
+        CHECK(enter(inst, false, 0.0, 0.0, false, 0.0));
+        CHECK(exit_(inst));
+        CHECK(do_step(inst, 0.0, h, true, &event, &term, &early, &last));
         CHECK(terminate(inst));
         free_instance(inst);
         if (c == cycles - 1) {
