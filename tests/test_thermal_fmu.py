@@ -1,16 +1,50 @@
 """ThermalActuator as an FMI 2.0 / 3.0 Co-Simulation FMU run by FMPy: validates, reaches the steady
 state of the ch. 4.3 example, follows the same transient as the Python API (same C core), and
-refuses non-physical parameters at initialization."""
+refuses non-physical parameters at initialization with a message naming the parameter."""
+import ctypes
 import math
+import re
 
 import fmpy
 import numpy as np
 import pytest
+from fmpy import calloc, free
+from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+from fmpy.logging import addLoggerProxy
 from fmpy.validation import validate_fmu
 
 from ligafab.fmus import codegen, package
 from ligafab.fmus.build import MODELS
 from ligafab.fmus import thermal as th
+
+
+# FMPy's C logger proxy keeps one global Python callback; whoever registered it last must keep it
+# alive. These module-level objects live as long as the process, and every test re-registers them
+# (an earlier test may have registered a callback that has since been freed).
+MESSAGES: list[tuple[int, str]] = []
+
+
+def _log(env, instance, status, category, message):
+    MESSAGES.append((int(status), message.decode("utf-8", "replace")))
+
+
+def _log3(env, status, category, message):  # FMI 3.0: FMPy passes this one straight through
+    MESSAGES.append((int(status), message.decode("utf-8", "replace")))
+
+
+_LOGGER = fmi2CallbackLoggerTYPE(_log)
+_CALLBACKS = fmi2CallbackFunctions()
+_CALLBACKS.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+_CALLBACKS.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+
+
+@pytest.fixture(autouse=True)
+def fmpy_logger():
+    _CALLBACKS.logger = _LOGGER
+    addLoggerProxy(ctypes.byref(_CALLBACKS))
+    MESSAGES.clear()
+    yield MESSAGES
 
 
 @pytest.fixture(scope="module", params=[2, 3])
@@ -23,8 +57,10 @@ def fmu(request, tmp_path_factory):
 
 def run(fmu, stop, step, I, d=0.0, **start):
     sig = np.array([(0.0, I, d)], dtype=[("time", float), ("I", float), ("d", float)])
+    fmi3 = fmpy.read_model_description(fmu).fmiVersion.startswith("3")
     return fmpy.simulate_fmu(fmu, stop_time=stop, output_interval=step, input=sig,
-                             start_values=start, output=["d_free", "F", "T_max", "P", "V", "R"])
+                             start_values=start, output=["d_free", "F", "T_max", "P", "V", "R"],
+                             logger=_log3 if fmi3 else None)
 
 
 def test_validates(fmu):
@@ -56,7 +92,17 @@ def test_same_transient_as_python(fmu):
 
 
 @pytest.mark.parametrize("start", [{"L": -1e-3}, {"beta": 0.0}, {"n_pairs": 0}, {"n_elements": 3},
-                                   {"gap": 0.0}, {"beta": math.pi}])
-def test_bad_parameters_fail_initialization(fmu, start):
+                                   {"gap": 0.0}, {"beta": math.pi}, {"w": float("nan")}])
+def test_bad_parameters_fail_initialization(fmu, start, fmpy_logger):
     with pytest.raises(Exception):
         run(fmu, 1e-3, 1e-4, 0.1, **start)
+    name = next(iter(start))
+    named = re.compile(rf"(^{name} = |'{name}' = )")  # the model's or the FMI layer's message
+    assert any(status >= 3 and named.search(text) for status, text in fmpy_logger), fmpy_logger
+
+
+def test_unbacked_parameters_warn(fmu, fmpy_logger):
+    r = run(fmu, 1e-3, 1e-4, 0.1, gap=10e-6, beta=math.radians(2.0))
+    assert r[-1]["T_max"] > 298.0
+    texts = [text for status, text in fmpy_logger if status == 1]
+    assert any("gap = 10 um" in t for t in texts) and any("beta = 2 deg" in t for t in texts), texts
