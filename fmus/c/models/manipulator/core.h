@@ -98,7 +98,9 @@ lf_status mp_ik(const mp_mech *mech, size_t n, const double *Q, double *P, doubl
 int mp_fk1(const mp_geom *geom, const double P[3], double Q[3]);
 
 /* The same from a starting pose `guess` (X, Y, Z; may be NULL): a continuous branch for a
- * sequence of inputs. Falls back to the flat-pose guess and to continuation from the flat pose. */
+ * sequence of inputs. Falls back to the flat-pose linearisation, to continuation from the flat
+ * pose along a straight line in slider space, and last to a grid of starts (~0.1 ms when P is
+ * unreachable). Roots with (Z - a)^2 < 0 (imaginary Z) are not solutions. */
 int mp_fk1_from(const mp_geom *geom, const double P[3], const double *guess, double Q[3]);
 
 /* Batch forward kinematics: P and Q are n x 3; ok may be NULL. Unreachable rows give NaN. */
