@@ -344,7 +344,12 @@ def load_spec(path: str | Path, models_root: Path | None = None) -> ModelSpec:
         line = raw.line
         for key in raw:
             if key not in var_keys:
-                raise InputError("unknown key", file=file, line=line, field=f"{where}.{key}",
+                hint = ""
+                if not (isinstance(key, str) and IDENT.match(key)):
+                    hint = (" (it looks like a piece of text: inside {...} a value holding ', ' or ': ' must be "
+                            "quoted, e.g. description: \"...\")")
+                where_key = f"variables[{i}] ({raw.get('name', '?')})"
+                raise InputError(f"unknown key {str(key)!r}{hint}", file=file, line=line, field=where_key,
                                  allowed=", ".join(sorted(var_keys)))
         name = need(raw, "name", where + ".")
         where = f"variables[{i}] ({name})"

@@ -106,3 +106,12 @@ def test_header_layout_follows_the_table():
     assert 'const char lf_instantiation_token[] = "{tok}";' in c
     # repr round-trips: the C literal is the same double as the XML start value
     assert "offsetof(struct lf_vars, tau), 1, 0.1}" in c and "offsetof(struct lf_vars, y), 0, 0.0}" in c
+
+
+def test_unquoted_description_gets_a_hint(tmp_path):
+    text = BASE.replace("description: gain}", "description: gain, see eq 3.1}")
+    folder = _copy_fixture(tmp_path, text)
+    with pytest.raises(InputError) as info:
+        codegen.load_spec(folder)
+    assert info.value.field == "variables[1] (k)" and "must be quoted" in str(info.value)
+    assert "'see eq 3.1'" in str(info.value)
