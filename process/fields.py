@@ -15,9 +15,6 @@ from ligafab.errors import InputError
 from ligafab.process.units import DIMENSIONS, QUANTITY_PATTERN, UnitProblem, format_si, parse_quantity
 from ligafab.process.yamlsrc import Map, Node, Scalar, Seq, describe, one_line
 
-_MISSING = object()
-
-
 @dataclass(frozen=True)
 class Context:
     file: str
@@ -295,7 +292,7 @@ class Record:
 class Section(Kind):
     """A mapping with declared keys; unknown keys and missing required keys are errors."""
 
-    registry: dict[str, "Section"] = {}
+    declared: dict = {}  # name -> Section, so the loader module can expose every record class
 
     def __init__(self, name: str, fields: list[Field], doc: str = "", check=None,
                  extra_attributes: tuple[str, ...] = ()):
@@ -309,7 +306,7 @@ class Section(Kind):
         self.cls = dataclasses.make_dataclass(name, attrs, bases=(Record,), frozen=True)
         self.cls.__module__ = "ligafab.process.recipes"
         self.cls.__doc__ = doc
-        Section.registry[name] = self
+        Section.declared[name] = self
 
     def allowed(self):
         keys = ", ".join(f.name + ("" if f.required else "?") for f in self.fields)

@@ -425,6 +425,8 @@ Layer = LAYER.cls
 Bath = BATH.cls
 Resist = RESIST.cls
 StressTest = STRESS_TEST.cls
+# Every record class by its name in this module, so records pickle (dask workers, caches).
+globals().update({name: section.cls for name, section in Section.declared.items()})
 
 # ------------------------------------------------------------------------------------------ loading
 

@@ -237,3 +237,11 @@ def test_units_of_every_dimension():
     assert parse_quantity("97 %", "dimensionless") == 0.97
     with pytest.raises(Exception):
         parse_quantity("3 deg", "dimensionless")  # an angle is not a plain number
+
+
+def test_records_pickle_with_their_lines():
+    import pickle
+    design = load_design(default_design_path())
+    copy = pickle.loads(pickle.dumps(design))
+    assert copy == design
+    assert copy.process.bath.where("temperature") == design.process.bath.where("temperature")
