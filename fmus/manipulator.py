@@ -212,7 +212,10 @@ def _check_limits(limits) -> Limits:
 
 
 def _points(name: str, x) -> np.ndarray:
-    a = np.ascontiguousarray(np.asarray(x, dtype=float))
+    try:
+        a = np.ascontiguousarray(np.asarray(x, dtype=float))
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name}: expected numbers of shape (n, 3) or (3,) ({exc})") from None
     if a.ndim == 1 and a.shape == (3,):
         a = a.reshape(1, 3)
     if a.ndim != 2 or a.shape[1] != 3:

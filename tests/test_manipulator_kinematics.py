@@ -190,6 +190,9 @@ def test_bad_arguments_raise_value_error_naming_them():
         mp.inverse_kinematics(mp.Mechanism(L1=-1e-6), [[0, 0, 1e-4]])
     with pytest.raises(ValueError, match="gamma"):
         mp.forward_kinematics(mp.Mechanism(gamma=0.0), [[3e-3] * 3])
+    with pytest.raises(ValueError, match="points"):
+        mp.inverse_kinematics(MECH, [["0", "x", "1e-4"]])
+    assert mp.inverse_kinematics(MECH, np.empty((0, 3))).P.shape == (0, 3)
     with pytest.raises(ValueError, match="mech.E"):
         mp.inverse_kinematics(mp.Mechanism(E="195 GPa"), [[0, 0, 1e-4]])
     with pytest.raises(ValueError, match="limits.s_max"):
