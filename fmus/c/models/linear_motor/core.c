@@ -323,7 +323,7 @@ static void lm_fill_outputs(const lm_ctx *c, const lm_state *s, double F_load, i
         out[LM_OUT_F_AVAIL] = avail;
     }
     out[LM_OUT_STALL] = (F_load != 0 && out[LM_OUT_F_AVAIL] < fabs(F_load) * (1 - 1e-9) &&
-                         pressing_unseated[want > 0 ? 0 : 1] && moved_dir != want) ? 1.0 : 0.0;
+                         pressing_unseated[want > 0 ? 0 : 1] && moved_dir == 0) ? 1.0 : 0.0;
 }
 
 lf_status lm_init(const lm_params *p, const lm_inputs *in, lm_state *s, const lf_logger *log)
@@ -386,6 +386,26 @@ lf_status lm_step(const lm_params *p, lm_state *s, const lm_inputs *in, double h
         if (c.set[k].engaged && !s->engaged[k])
             n.groove[k] = lm_groove_enter(p, lm_y(p, k, s->x));
         n.engaged[k] = c.set[k].engaged;
+    }
+    /* A set coming down exactly at a tooth boundary (its seated position) fits into the root it
+     * is over, unless the slider moves on in that set's push direction while it descends: then
+     * it meets the tip of the next tooth. The motion is decided without those sets first. */
+    {
+        int boundary[LM_NSETS], any = 0, dir0 = 0;
+        for (k = 0; k < LM_NSETS; k++) {
+            double w = lm_y(p, k, s->x) - n.groove[k] * p->tooth;
+            boundary[k] = c.set[k].engaged && !s->engaged[k] && w <= 1e-9 * p->tooth;
+            any |= boundary[k];
+        }
+        if (any) {
+            lm_ctx c0 = c;
+            for (k = 0; k < LM_NSETS; k++) if (boundary[k]) c0.set[k].engaged = 0;
+            lm_sweep(&c0, n.groove, s->x, s->v, h, in->F_load, +1, 1, &phi_f);
+            lm_sweep(&c0, n.groove, s->x, s->v, h, in->F_load, -1, 1, &phi_b);
+            dir0 = phi_f > 0 ? +1 : (phi_b > 0 ? -1 : 0);
+            for (k = 0; k < LM_NSETS; k++)
+                if (boundary[k] && dir0 != lm_sign[k]) n.groove[k] -= 1.0;  /* seated in the root */
+        }
     }
     lm_sweep(&c, n.groove, s->x, s->v, h, in->F_load, +1, 1, &phi_f);
     lm_sweep(&c, n.groove, s->x, s->v, h, in->F_load, -1, 1, &phi_b);

@@ -90,7 +90,8 @@ enum {
     LM_OUT_F1 = LM_OUT_D1 + LM_NSETS, /* contact force along the yoke of one side, N */
     LM_OUT_ENGAGED1 = LM_OUT_F1 + LM_NSETS, /* 1 when set k's tip is below the tip line */
     LM_OUT_F_AVAIL = LM_OUT_ENGAGED1 + LM_NSETS, /* driving force available against the load, N */
-    LM_OUT_STALL,       /* 1 when the engaged sets press but cannot move the load */
+    LM_OUT_STALL,       /* 1 when the slider did not move although sets pushing against the load
+                         * press short of their root without delivering it (F_avail < |F_load|) */
     LM_NOUT
 };
 
