@@ -509,6 +509,7 @@ int lf_inst_do_step(lf_instance *inst, double tc, double h, const char *fn)
     if (status == LFI_DISCARD) {
         inst->t = tc;
         inst->last_successful_time = tc;
+        inst->dirty = 1; /* the outputs are recomputed from the kept state before the next get */
         return lf_inst_log(inst, LFI_DISCARD, "%s: %s discarded the step from t = %.17g to %.17g (state kept at t)",
                            fn, lf_model_identifier, tc, tc + h);
     }
