@@ -18,6 +18,8 @@ Margins (>= 0 passes), relative to the requirement:
   power_total       1 - 12 P_set / min(targets.power_total, supply.power_max)
   supply_current    1 - I_drive / supply.current_max
   supply_voltage    1 - V_set / supply.voltage_max
+A beam with no steady state (thermal runaway, fmus.thermal) fails with beam_temperature margin
+1 - 3000 K / limit and no other margins.
 The verification co-simulation (evaluator `verify`) replaces all of this with the time-domain run.
 """
 from __future__ import annotations
@@ -30,6 +32,7 @@ import numpy as np
 
 SETS_PER_MOTOR = 4   # actuator sets per linear motor (ch. 3.1.2)
 MOTORS = 3           # one per limb
+RUNAWAY_T = 3000.0   # K: the thermal model reports runaway when no steady state exists below this
 
 
 def _get(obj, path, default=None):
@@ -115,18 +118,25 @@ def cheap_evaluator(design) -> dict:
     theta, mu = lm["theta"], lm["mu"]
     d = lm["engagement_gap"] + lm["tooth_travel"] / math.tan(theta)
     current = float(design.actuator.drive_current)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        r = thermal.steady(vb, current, d)
+    tg, sup = design.targets, design.supply
+    T_limit = float(_get(tg, "beam_temperature", 600.0))
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            r = thermal.steady(vb, current, d)
+    except ValueError as exc:
+        if "runaway" not in str(exc):
+            raise
+        # no steady state below the model's 3000 K ceiling: the beam burns out, a physical failure
+        return {"verdict": "fail", "margins": {"beam_temperature": 1.0 - RUNAWAY_T / T_limit}}
     F_n = float(r.F)
     req = max_slider_force(design)["F"]
     F_r = wedge_required_force(req, theta, mu)
-    tg, sup = design.targets, design.supply
     P = float(r.P)
     margins = {
         "force_margin": (F_n / F_r) / float(_get(tg, "force_margin", 1.0)) - 1.0,
         "stroke": float(r.d_free) / d - 1.0,
-        "beam_temperature": 1.0 - float(r.T_max) / float(_get(tg, "beam_temperature", 600.0)),
+        "beam_temperature": 1.0 - float(r.T_max) / T_limit,
     }
     if tg is not None:
         margins["power_per_motor"] = 1.0 - SETS_PER_MOTOR * P / float(tg.power_per_motor)

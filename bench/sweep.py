@@ -1,0 +1,89 @@
+"""Study throughput with 1 and 2 local worker processes, and the scaling ratio (target >= 1.8x).
+
+    python bench/sweep.py [--evaluator verify|cheap] [--samples N] [--chunk K]
+
+Runs the same Monte Carlo study of the shipped design twice in this process (a fresh results
+store each time): once with one local worker process, once with two. Samples per second are
+measured from the first stored result to the last (steady state, pool start-up excluded) and
+also over the whole call (start-up included). The default evaluator is the full verification
+run when it is installed, otherwise the cheap model evaluator (the output says which).
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+STUDY = """kind: study
+name: bench
+design: {design}
+evaluator: {evaluator}
+samples: {samples}
+seed: 2026
+vary:
+  metrology.thickness.L2: {{distribution: normal, relative: true, std: 5 %}}
+  metrology.width_bias: {{distribution: normal, mean: -0.3 um, std: 0.3 um}}
+  motor.friction: {{distribution: uniform, low: 0.35, high: 0.6}}
+"""
+
+
+def default_evaluator() -> str:
+    from ligafab.cosim.study.evaluators import check_evaluator_name
+    return "verify" if check_evaluator_name("verify") is None else "cheap"
+
+
+def measure(study, workers: int, chunk: int) -> dict:
+    from ligafab.cosim.study import run_study
+    stamps, verdicts = [], {}
+
+    def on_result(result, _store):
+        stamps.append(time.perf_counter())
+        verdicts[result["verdict"]] = verdicts.get(result["verdict"], 0) + 1
+
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        run = run_study(study, Path(tmp) / "out", workers=workers, chunk=chunk, progress=False,
+                        report=False, on_result=on_result)
+        total = time.perf_counter() - t0
+    assert run.stored == study.size
+    steady = (len(stamps) - 1) / (stamps[-1] - stamps[0]) if len(stamps) > 1 else float("nan")
+    return {"workers": workers, "steady": steady, "overall": study.size / total, "wall": total,
+            "verdicts": verdicts}
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--evaluator", default=None)
+    p.add_argument("--samples", type=int, default=None)
+    p.add_argument("--chunk", type=int, default=None)
+    args = p.parse_args(argv)
+    evaluator = args.evaluator or default_evaluator()
+    samples = args.samples or (24 if evaluator == "verify" else 600)
+    chunk = args.chunk or (1 if evaluator == "verify" else 8)
+    from ligafab.cosim.study import load_study
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "bench.yaml"
+        path.write_text(STUDY.format(design=ROOT / "recipes" / "designs" / "micromanipulator.yaml",
+                                     evaluator=evaluator, samples=samples), encoding="utf-8")
+        study = load_study(path)
+    print(f"bench/sweep.py: evaluator {evaluator}, {samples} samples, {chunk} per task, "
+          f"{os.cpu_count()} cores, local process pool")
+    results = [measure(study, w, chunk) for w in (1, 2)]
+    for r in results:
+        print(f"  {r['workers']} worker(s): {r['steady']:8.2f} samples/s steady, "
+              f"{r['overall']:8.2f} samples/s overall ({r['wall']:.2f} s); verdicts "
+              + ", ".join(f"{k} {v}" for k, v in sorted(r["verdicts"].items())))
+    if results[0]["verdicts"].get("error"):
+        print("  NOTE: some samples ended in an evaluation error: their time is not a full run")
+    ratio = results[1]["steady"] / results[0]["steady"]
+    overall = results[1]["overall"] / results[0]["overall"]
+    print(f"  scaling 1 -> 2 workers: {ratio:.2f}x steady, {overall:.2f}x overall (target >= 1.8x)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
