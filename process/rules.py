@@ -17,6 +17,8 @@ from the dissertation ch. 2.2 and NOTES.md section 3:
 """
 from __future__ import annotations
 
+import re
+
 from ligafab.process import chemistry
 from ligafab.process.findings import Finding, at
 from ligafab.process.plating import ANODE_TO_CATHODE_MIN, Schedule, plated_thickness
@@ -38,6 +40,7 @@ LOW_TEMPERATURE = ZERO_C + 35.0
 LOW_CURRENT_DENSITY = 100.0                 # A/m^2 = 10 mA/cm^2
 NICKEL_METAL_TOLERANCE = 0.05               # relative, declared vs computed
 NO_AGITATION = {"", "none", "no", "off", "still"}
+_HF = re.compile(r"\b(HF|BHF|BOE|hydrofluoric)\b", re.IGNORECASE)
 
 
 def _c(kelvin: float) -> str:
@@ -367,8 +370,8 @@ def rule_mold_thickness(ctx):
 
 def rule_oxide_release(ctx):
     process = ctx.process
-    mentions_hf = any("hf" in " ".join(filter(None, (s.step, s.chemical, s.method))).lower().split()
-                      or "hf" in (s.chemical or "").lower() for s in process.release)
+    mentions_hf = any(_HF.search(" ".join(filter(None, (s.step, s.chemical, s.method))))
+                      for s in process.release)
     where = at(process, "removes_oxide", "removes_oxide")
     if process.removes_oxide and not mentions_hf:
         yield Finding("release.oxide", "warning", "removes_oxide is set but no release step "
