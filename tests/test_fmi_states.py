@@ -271,3 +271,23 @@ def test_types_without_variables_are_refused():
     assert fs.status_of(lambda: s2.getFMUstate()) == ERROR
     assert "canGetAndSetFMUstate is false" in log2.messages(ERROR)[-1]
     s2.freeInstance()
+
+
+def test_fmi3_reads_start_values_before_initialization_and_tunable_parameters_act():
+    log = fs.Log()
+    s = fs.fmi3_slave("fixture_lag", log)
+    tau, y, k, u = (fs.vr("fixture_lag", n) for n in ("tau", "y", "k", "u"))
+    assert s.getFloat64([tau]) == [0.1]                       # a parameter's start value
+    assert fs.status_of(lambda: s.getFloat64([y])) == ERROR   # a calculated output has no value yet
+    assert "has no value before initialization mode" in log.messages(ERROR)[-1]
+    s.reset()
+    s.setFloat64([u], [1.0])
+    s.enterInitializationMode(startTime=0.0)
+    s.exitInitializationMode()
+    s.doStep(0.0, 0.1)
+    s.setFloat64([k], [5.0])                                  # tunable: takes effect in the next step
+    s.doStep(0.1, 0.1)
+    e = math.exp(-1.0)
+    y1 = 2.0 * (1 - e)
+    assert s.getFloat64([y])[0] == pytest.approx(5.0 + (y1 - 5.0) * e, rel=1e-12)
+    s.freeInstance()
