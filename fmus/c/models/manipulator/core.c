@@ -736,7 +736,8 @@ int mp_forces1(const mp_geom *g, const double Q[3], const double Qd[3], const do
             Eq[6 + i] += m->m_s * L[i].qdd[2];
         }
     }
-    /* platform, expressed through limb 1 (eqs 3.50-3.52, 3.61): gravity and inertia */
+    /* platform, expressed through limb 1 (eqs 3.50-3.52, 3.61): gravity and inertia; eq 3.50
+     * prints theta2^i in Q_Z, which is theta2^1 (NOTES.md section 2) */
     Eq[0] += m->m_p * m->g * L[0].Jq[2][0];
     Eq[3] += m->m_p * m->g * L[0].Jq[2][1];
     if (!static_only) {
