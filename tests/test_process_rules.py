@@ -291,3 +291,20 @@ def test_stress_reading_out_of_range_in_a_recipe(tmp_path):
     [info] = _only(result, "stress.reading")
     assert "compressive" in info.message
     assert result.stress[0][1].modulus_ratio == 1.715
+
+
+def test_chloride_counts_as_halide(tmp_path):
+    def chloride(doc):
+        doc["bath"]["composition"]["nickel_bromide"] = "0 g/L"
+        doc["bath"]["composition"]["nickel_chloride"] = "30 g/L"  # 2 * 30 / 129.6 = 0.46 M
+    result, path = _plan(tmp_path, chloride)
+    [f] = _only(result, "bath.halide")
+    assert f.severity == "warning" and "0.46 M" in f.message
+    _assert_names_line(f, path, "nickel_chloride: 30 g/L")
+
+
+def test_hf_step_without_removes_oxide(tmp_path):
+    def hf(doc):
+        doc["release"].insert(3, {"step": "oxide etch", "chemical": "BOE 6:1"})
+    result, _ = _plan(tmp_path, hf)
+    assert _severity(result, "release.oxide") == {"warning"}
