@@ -1,0 +1,157 @@
+"""Drive against oracles: eqs 5.1-5.7 by hand, the drive frequency v / tooth, the manipulator's
+inverse kinematics along the 3.6.2 trajectory, the partial last cycle and the sequences."""
+import math
+
+import numpy as np
+import pytest
+
+from ligafab.fmus import drive as dr
+from ligafab.fmus import manipulator as mp
+
+UM = 1e-6
+
+
+def thesis_signals(Vm1, Vc1, s1, Vm2, Vc2, s2):
+    """The closed forms printed after eq 5.7 (signal 1 and signal 2 parameters)."""
+    den = (Vm1 - Vc1) * s2 + (Vm2 - Vc2) * s1
+    return Vm1 * s2 / den, Vm2 * s1 / den, (Vm1 * s2 - Vc2 * s1) / den * 360.0
+
+
+def test_duty_and_phase_eqs_5_1_to_5_7():
+    for levels in ((8.0, 3.0, 2.0, 9.0, 2.5, 3.0), (6.0, 1.0, 21.293, 6.0, 1.0, 21.293),
+                   (0.485, 0.2, 1.0, 0.47, 0.21, 1.1)):
+        duty1, duty2, phase, period = dr.duty_phase(*levels)
+        d1, d2, ph = thesis_signals(*levels)
+        assert (duty1, duty2, phase) == pytest.approx((d1, d2, ph), rel=1e-12)
+        Vm1, Vc1, s1, Vm2, Vc2, s2 = levels
+        assert period == pytest.approx(Vm1 / s1 + Vm2 / s2 - Vc1 / s1 - Vc2 / s2, rel=1e-12)
+    assert thesis_signals(8.0, 3.0, 2.0, 9.0, 2.5, 3.0)[2] == pytest.approx(244.2857, abs=1e-4)
+    # ideal case: duty = Vm / (2 (Vm - Vc)), phase 180 deg
+    duty, phase = dr.ideal_duty_phase(0.485, 0.2)
+    assert duty == pytest.approx(0.485 / (2 * 0.285), rel=1e-12)
+    assert duty == pytest.approx(0.8508772, rel=1e-7)
+    assert phase == pytest.approx(180.0, abs=1e-12)
+    assert dr.ideal_duty_phase(1.0, 0.0) == pytest.approx((0.5, 180.0))
+    assert dr.ideal_duty_phase(1.0, 0.5) == pytest.approx((1.0, 180.0))
+    with pytest.raises(ValueError, match="I_m"):
+        dr.ideal_duty_phase(1.0, 0.6)            # Vm < 2 Vc
+    with pytest.raises(ValueError, match="CD"):
+        dr.duty_phase(5.0, 3.0, 1.0, 5.0, 3.0, 1.0)
+    with pytest.raises(ValueError, match="s2"):
+        dr.duty_phase(5.0, 1.0, 1.0, 5.0, 1.0, 0.0)
+
+
+def triangle(u, duty, amplitude):
+    """LabVIEW-style triangle with duty cycle (rise over duty, fall over 1 - duty), phase 0."""
+    u = np.mod(u, 1.0)
+    rise = amplitude * u / duty
+    fall = amplitude * (1 - u) / (1 - duty) if duty < 1 else np.full_like(u, amplitude)
+    return np.where(u < duty, rise, fall)
+
+
+@pytest.fixture(scope="module")
+def path_3_6_2():
+    t, Q, Qd, Qdd = mp.trajectory_3_6_2(dt=2e-3)
+    return t, Q
+
+
+@pytest.mark.parametrize("limb", [1, 2, 3])
+def test_commanded_slider_positions_are_the_manipulator_ik(path_3_6_2, limb):
+    t, Q = path_3_6_2
+    sig = dr.signals(dr.DriveParams(limb=limb), t)
+    np.testing.assert_allclose(sig.Q, Q, atol=1e-15)
+    mech = mp.Mechanism()
+    s = mech.P0 - mp.inverse_kinematics(mech, Q).P[:, limb - 1]
+    np.testing.assert_allclose(sig.x_cmd, s, atol=1e-13)
+    # the cycle phase is the commanded travel in teeth
+    np.testing.assert_allclose(sig.psi, (s - s[0]) / 20e-6, atol=1e-8)
+
+
+def test_frequency_is_velocity_over_tooth_and_signals_are_the_thesis_triangles(path_3_6_2):
+    t, Q = path_3_6_2
+    p = dr.DriveParams(limb=2, sequence="four_pairs")
+    sig = dr.signals(p, t)
+    mech = mp.Mechanism()
+    s = mech.P0 - mp.inverse_kinematics(mech, Q).P[:, 1]
+    v = np.gradient(s, t)
+    smooth = np.abs(v) > 1e-7
+    inner = smooth & (np.abs(np.gradient(v, t)) < 1e-4)
+    np.testing.assert_allclose(sig.v_cmd[inner], v[inner], rtol=2e-3, atol=1e-9)
+    np.testing.assert_allclose(sig.f_drive, np.abs(sig.v_cmd) / 20e-6, rtol=1e-12)
+    assert sig.f_drive.max() == pytest.approx(np.abs(v).max() / 20e-6, rel=2e-3)
+    # the signals: triangles of duty I_m/(2(I_m - I_c)), 180 deg apart, over psi = int f dt
+    duty = 0.485 / (2 * (0.485 - 0.2))
+    psi = (s - s[0]) / 20e-6
+    c = 0.2 / 0.485
+    np.testing.assert_allclose(sig.I[:, 0], triangle(psi + c * duty, duty, 0.485), atol=1e-9)
+    np.testing.assert_allclose(sig.I[:, 1], triangle(psi + c * duty + 0.5, duty, 0.485), atol=1e-9)
+    # reverse sets: the same triangle reversed in time (fig 5.2)
+    np.testing.assert_allclose(sig.I[:, 2], triangle(c * duty - psi, duty, 0.485), atol=1e-9)
+    np.testing.assert_allclose(sig.I[:, 3], triangle(duty - psi, duty, 0.485), atol=1e-9)
+    # set 2 is at its peak (seated) exactly when the commanded travel is a whole number of teeth
+    peaks = np.abs(sig.I[:, 1] - 0.485) < 1e-12
+    assert np.allclose(psi[peaks], np.round(psi[peaks]), atol=1e-9)
+
+
+def test_partial_last_cycle_and_locking():
+    """A 50 um rise of the platform: limb 1's slider travel is not a whole number of teeth; the
+    signals stop at the fraction of a cycle it needs and hold (the locking state)."""
+    wp = ((0.0, 0.0, 200 * UM), (0.0, 0.0, 250 * UM))
+    p = dr.DriveParams(waypoints=wp, durations=(1.0,), acceleration=300 * UM, sequence="two_pairs")
+    t = np.linspace(0, 1.5, 1501)
+    sig = dr.signals(p, t)
+    mech = mp.Mechanism()
+    s = mech.P0 - mp.inverse_kinematics(mech, np.array(wp)).P[:, 0]
+    psi_end = (s[1] - s[0]) / 20e-6
+    assert 0.05 < psi_end % 1 < 0.95
+    assert sig.psi[-1] == pytest.approx(psi_end, rel=1e-12)
+    assert sig.x_cmd[-1] == pytest.approx(s[1], abs=1e-15)
+    after = t >= 1.0
+    assert np.all(sig.direction[after] == 0)
+    assert np.all(sig.direction[(t > 0.01) & (t < 0.99)] == 1)
+    np.testing.assert_array_equal(sig.I[after], np.tile(sig.I[-1], (after.sum(), 1)))
+    assert np.all(sig.I[:, 2:] == 0)          # two pairs, forward: the reverse sets stay off
+    # the partial cycle is the full-cycle signal cut at psi_end
+    full = dr.currents(np.array([psi_end]), 0.485, 0.2, "two_pairs", 1)
+    np.testing.assert_allclose(sig.I[-1], full[0], atol=1e-15)
+
+
+def test_sequences_and_reversal_continuity(path_3_6_2):
+    t, Q = path_3_6_2
+    for seq in ("two_pairs", "four_pairs", "four_pairs_backward"):
+        sig = dr.signals(dr.DriveParams(limb=1, sequence=seq), t)
+        fwd, back = sig.direction == 1, sig.direction == -1
+        assert fwd.any() and back.any()
+        if seq == "two_pairs":
+            assert np.all(sig.I[fwd, 2:] == 0) and np.all(sig.I[back, :2] == 0)
+        if seq == "four_pairs_backward":
+            assert np.all(sig.I[fwd, 2:] == 0) and np.any(sig.I[back, :2] > 0)
+        if seq == "four_pairs":
+            # reversing psi reverses the signals: no jump where the direction changes
+            dI = np.abs(np.diff(sig.I, axis=0)).max(axis=0)
+            assert np.all(dI < 0.05 * 0.485)
+        assert np.all(sig.I >= 0) and np.all(sig.I <= 0.485 + 1e-15)
+
+
+def test_bad_input_names_the_argument():
+    with pytest.raises(ValueError, match="limb"):
+        dr.signals(dr.DriveParams(limb=4), [0.0])
+    with pytest.raises(ValueError, match="tooth"):
+        dr.signals(dr.DriveParams(tooth=0.0), [0.0])
+    with pytest.raises(ValueError, match="durations"):
+        dr.DriveParams(durations=(1.0,))._c()
+    with pytest.raises(ValueError, match="segment"):
+        dr.signals(dr.DriveParams(durations=(0.1, 1.8, 3.0)), [0.0])
+    with pytest.raises(ValueError, match="sequence"):
+        dr.DriveParams(sequence="three")._c()
+    with pytest.raises(ValueError, match="reachable"):
+        dr.signals(dr.DriveParams(waypoints=((0, 0, 200e-6), (0, 0, 5e-3)), durations=(20.0,)),
+                   [0.0, 10.0])
+
+
+def test_plot(path_3_6_2, tmp_path):
+    t, _ = path_3_6_2
+    sig = dr.signals(dr.DriveParams(), t[::10])
+    fig = dr.plot(sig)
+    fig.savefig(tmp_path / "drive.png")
+    assert (tmp_path / "drive.png").stat().st_size > 1000
