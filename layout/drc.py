@@ -79,8 +79,7 @@ class DrcResult:
         out = [f"ligafab DRC of {Path(self.gds).name}, top cell {self.top} (flat)", "", "rules:"]
         out += [f"  {r}" for r in self.rules]
         out += ["", f"{len(self.unwaived)} violations, {len(self.waived)} waived", ""]
-        for v in sorted(self.violations, key=lambda v: (v.waived is not None, v.layer, v.check,
-                                                        round(v.x, 3), round(v.y, 3))):
+        for v in sorted(self.violations, key=lambda v: (v.waived is not None, _order(v))):
             out.append(v.line())
         out.append("")
         out.append("CLEAN" if self.clean else "FAILED")
@@ -93,8 +92,7 @@ class DrcResult:
         r.original_file = Path(self.gds).name
         rc = r.create_cell(self.top)
         cats = {}
-        for v in sorted(self.violations, key=lambda v: (v.layer, v.check, round(v.x, 3),
-                                                        round(v.y, 3))):
+        for v in sorted(self.violations, key=_order):
             key = f"{v.layer}_{v.check}" + ("_waived" if v.waived else "")
             if key not in cats:
                 cats[key] = r.create_category(key)
@@ -110,6 +108,13 @@ class DrcResult:
             if v.waived:
                 item.comment = f"waived: {v.waived}"
         r.save(str(path))
+
+
+def _order(v: Violation):
+    """Deterministic order of markers (klayout's output order is not stable)."""
+    r = lambda t: tuple(round(float(x), 4) for x in t)   # noqa: E731
+    return (v.layer, v.check, round(float(v.x), 4), round(float(v.y), 4), r(v.box),
+            tuple(r(e) for e in v.edges))
 
 
 def load_deck(path=None) -> Deck:

@@ -78,13 +78,14 @@ def write_into(design, folder: Path, run_drc: bool = True, built=None) -> dict:
     combined = folder / f"{name}.gds"
     lib = writer.to_library(top, lmap, name=name.upper())
     writer.write_gds(lib, combined)
+    written = writer.read_library(combined)       # areas of the snapped, written geometry
     half = dev.die.size / 2
     masks = []
     for m in dev.layers:
         path = folder / f"{name}-{m.name}.gds"
         writer.write_gds(writer.to_library(top, lmap, only=m.name, name=f"{name}-{m.name}".upper()),
                          path)
-        polys = writer.merged(lib, m.gds_layer, m.gds_datatype)
+        polys = writer.merged(written, m.gds_layer, m.gds_datatype)
         area, dens, edges = writer.area_and_density(polys, half, TILE)
         masks.append({
             "name": f"{name}-{m.name}", "process_layer": m.name, "file": path.name,
@@ -94,7 +95,7 @@ def write_into(design, folder: Path, run_drc: bool = True, built=None) -> dict:
             "density": {"tile_m": TILE * 1e-6, "nx": len(edges) - 1, "ny": len(edges) - 1,
                         "origin_m": [-half * 1e-6, -half * 1e-6],
                         "min": round(float(dens.min()), 6), "max": round(float(dens.max()), 6),
-                        "mean": round(area / (dev.die.size ** 2), 6),
+                        "mean": round(area / (dev.die.size ** 2), 10),
                         "map": [[round(float(v), 4) for v in row] for row in dens]},
             "sha256": _sha(path)})
     colors = {lmap[m.name]: COLORS[i % len(COLORS)] for i, m in enumerate(dev.layers)}

@@ -21,7 +21,9 @@ import math
 
 import numpy as np
 
-UM = 1e-6
+def _si(um: float) -> float:
+    """um -> m by division, so 20 um reads back as exactly 2e-05 (the design's float)."""
+    return float(um) / 1e6
 
 
 def _cells(source):
@@ -71,8 +73,8 @@ def measure(source, layers=None) -> dict:
     left = min(polys, key=lambda p: p[:, 0].min())
     right = max(polys, key=lambda p: p[:, 0].max())
     gap = right[:, 0].min() - left[:, 0].max()
-    out["beam_length"] = gap / math.cos(beta) * UM
-    out["beam_width"] = width * UM
+    out["beam_length"] = _si(gap / math.cos(beta))
+    out["beam_width"] = _si(width)
     out["beta"] = beta
     out["n_pairs"] = sum(1 for r in act["refs"] if r[0].startswith("VBEAM_"))
 
@@ -84,8 +86,8 @@ def measure(source, layers=None) -> dict:
     if len(sloped) == 0:
         raise ValueError("the slider has no sloped tooth faces")
     dx, dy = np.median(np.abs(sloped[:, 0])), np.median(np.abs(sloped[:, 1]))
-    out["tooth_travel"] = float(dx) * UM
-    out["tooth_depth"] = float(dy) * UM
+    out["tooth_travel"] = _si(dx)
+    out["tooth_depth"] = _si(dy)
     out["tooth_angle"] = math.atan2(dx, dy)
     out["n_teeth_faces"] = int(len(sloped))
 
@@ -100,19 +102,19 @@ def measure(source, layers=None) -> dict:
     (a0, _, a1, _), (b0, _, b1, _) = wide[0], wide[1]
     _, arm_cell = _one(cells, "ARM_")
     P = next(r[1][0] for r in arm_cell["refs"] if r[0].startswith("MOTOR_"))
-    out.update(Lh=Lh * UM, L3=(a0 - Lh) * UM, Lg=(a1 - a0) * UM, L2=(b0 - a1) * UM,
-               L1=(P - b1) * UM, P=P * UM, ip_count=len(thin),
-               ip_width=(min(b[3] - b[1] for b in thin) * UM) if thin else 0.0,
-               block_width=widest * UM)
+    out.update(Lh=_si(Lh), L3=_si(a0 - Lh), Lg=_si(a1 - a0), L2=_si(b0 - a1),
+               L1=_si(P - b1), P=_si(P), ip_count=len(thin),
+               ip_width=_si(min(b[3] - b[1] for b in thin)) if thin else 0.0,
+               block_width=_si(widest))
 
     _, plat = _one(cells, "PLATFORM_")
     x0, y0, x1, y1 = _bbox(plat["shapes"][gl["L4"]][0])
-    out["platform_size"] = (x1 - x0) * UM
+    out["platform_size"] = _si(x1 - x0)
     tops = cells.get("__top__", [])
     if tops:
         top = cells[tops[0]]
         out["phi"] = tuple(sorted(r[2] % (2 * math.pi) for r in top["refs"] if r[0].startswith("ARM_")))
         frame = [_bbox(p) for p in top["shapes"].get(gl["L1"], [])]
         if frame:
-            out["frame_size"] = (max(b[2] for b in frame) - min(b[0] for b in frame)) * UM
+            out["frame_size"] = _si(max(b[2] for b in frame) - min(b[0] for b in frame))
     return out

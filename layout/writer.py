@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import datetime
 import math
+import re
 from pathlib import Path
 
 import gdstk
@@ -103,6 +104,9 @@ def write_svg(lib: gdstk.Library, path, colors: dict) -> None:
     scale = 1000.0 / max(x1 - x0, y1 - y0)
     top.write_svg(str(path), scaling=scale, shape_style=style, background="#101010",
                   precision=3)
+    # gdstk names shapes by their memory address: drop the ids for byte-identical output
+    text = Path(path).read_text(encoding="utf-8")
+    Path(path).write_text(re.sub(r' id="0x[0-9a-fA-F]+"', "", text), encoding="utf-8")
 
 
 def write_png(lib: gdstk.Library, path, colors: dict, size: int = 1200) -> None:
@@ -124,6 +128,10 @@ def write_png(lib: gdstk.Library, path, colors: dict, size: int = 1200) -> None:
 
 
 # --------------------------------------------------------------------------------- reading
+
+def read_library(path) -> gdstk.Library:
+    return gdstk.read_gds(str(path), unit=UNIT)
+
 
 def read_gds(path) -> dict:
     """Cells of a GDS file as plain data (see `library_data`)."""

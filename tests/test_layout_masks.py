@@ -1,0 +1,107 @@
+"""Mask set: byte-identical rewrites, atomic replacement, manifest contents, CLI, default DRC."""
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+
+import pytest
+
+from ligafab.cosim.cli import main
+from ligafab.errors import InputError
+from ligafab.layout import masks
+from ligafab.process.recipes import default_design_path, load_design
+
+DESIGN_TEXT = default_design_path().read_text()
+
+
+def _hashes(folder: Path) -> dict:
+    return {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in sorted(folder.iterdir())}
+
+
+@pytest.fixture(scope="module")
+def written(tmp_path_factory):
+    design = load_design(default_design_path())
+    out = tmp_path_factory.mktemp("masks") / "set"
+    manifest = masks.write_mask_set(design, out)
+    return design, out, manifest
+
+
+def test_write_twice_is_byte_identical(written, tmp_path):
+    design, out, _ = written
+    again = tmp_path / "again"
+    masks.write_mask_set(design, again)
+    first, second = _hashes(out), _hashes(again)
+    assert first == second
+    assert {"micromanipulator.gds", "manifest.json", "micromanipulator.lyp", "micromanipulator.svg",
+            "micromanipulator.png", "drc.txt", "drc.lyrdb"} <= set(first)
+    assert {f"micromanipulator-L{i}.gds" for i in range(1, 5)} <= set(first)
+
+
+def test_manifest_lists_every_mask_with_tone_area_and_hash(written):
+    design, out, manifest = written
+    on_disk = json.loads((out / "manifest.json").read_text())
+    assert on_disk == manifest
+    assert manifest["dbu_m"] == 1e-9 and manifest["unit_m"] == 1e-6
+    layers = design.process.layers
+    assert [m["process_layer"] for m in manifest["masks"]] == [layer.name for layer in layers]
+    for m, layer in zip(manifest["masks"], layers):
+        assert (m["gds_layer"], m["gds_datatype"]) == (layer.gds.layer, layer.gds.datatype)
+        # AZ9245 is a positive resist: nickel is plated where the mask is clear (NOTES.md 5)
+        assert design.process.resists[layer.mold.resist].tone == "positive"
+        assert m["tone"] == "digitized data clear" and m["field"] == "dark"
+        assert m["open_area_m2"] > 0
+        assert m["sha256"] == hashlib.sha256((out / m["file"]).read_bytes()).hexdigest()
+        dens = m["density"]
+        assert dens["nx"] == dens["ny"] == len(dens["map"]) == 52       # 1 mm tiles, 52 mm die
+        assert 0.0 <= dens["min"] <= dens["mean"] <= dens["max"] <= 1.0
+    assert manifest["combined"]["sha256"] == hashlib.sha256(
+        (out / manifest["combined"]["file"]).read_bytes()).hexdigest()
+
+
+def test_manifest_is_read_by_the_process_planner(written):
+    from ligafab.process.manifest import load_manifest
+    _, out, manifest = written
+    loaded = load_manifest(out / "manifest.json")
+    assert loaded.open_areas == {m["process_layer"]: m["open_area_m2"] for m in manifest["masks"]}
+    assert set(loaded.tones.values()) == {"digitized data clear"}
+
+
+def test_default_die_passes_drc(written):
+    _, out, manifest = written
+    assert manifest["drc"]["clean"] and manifest["drc"]["violations"] == 0
+    text = (out / "drc.txt").read_text()
+    assert text.rstrip().endswith("CLEAN")
+    import klayout.rdb as rdb
+    r = rdb.ReportDatabase("x")
+    r.load(str(out / "drc.lyrdb"))
+    assert r.num_items() == manifest["drc"]["waived"]
+
+
+def test_existing_set_is_replaced_whole_or_not_at_all(written, tmp_path):
+    design, out, _ = written
+    target = tmp_path / "set"
+    masks.write_mask_set(design, target, run_drc=False)
+    before = _hashes(target)
+    bad = tmp_path / "designs" / "bad.yaml"
+    bad.parent.mkdir()
+    bad.write_text(DESIGN_TEXT.replace("  beam_width: 10.1 um", "  beam_width: 55 um"))
+    with pytest.raises(InputError) as err:
+        masks.write_mask_set(load_design(bad), target)
+    assert err.value.field == "actuator.beam_width"
+    assert _hashes(target) == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["designs", "set"]   # no temp folders left
+
+
+def test_cli_masks(tmp_path, capsys):
+    out = tmp_path / "cli"
+    assert main(["masks", "--out", str(out), "--no-drc"]) == 0
+    text = capsys.readouterr().out
+    assert "digitized data clear" in text and "micromanipulator-L3.gds" in text
+    bad = tmp_path / "designs" / "bad.yaml"
+    bad.parent.mkdir()
+    bad.write_text(DESIGN_TEXT.replace("  pair_pitch: 60 um", "  pair_pitch: 15 um"))
+    assert main(["masks", str(bad), "--out", str(tmp_path / "bad")]) == 2
+    err = capsys.readouterr().err
+    assert "actuator.beam_width" in err and "pair_pitch" in err
+    assert not (tmp_path / "bad").exists()
