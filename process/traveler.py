@@ -27,7 +27,7 @@ class Step:
 
 
 def _um(m: float) -> str:
-    return f"{m * 1e6:.4g} um"
+    return f"{m * 1e3:.4g} mm" if m >= 1e-3 else f"{m * 1e6:.4g} um"
 
 
 def _angstrom(m: float) -> str:
