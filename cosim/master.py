@@ -47,6 +47,7 @@ class SimulationError(LigafabError):
                  status: int = 3):
         self.instance, self.time, self.message, self.function, self.status = (
             instance, time, message, function, status)
+        self.partial = None   # Result up to the failure, when the master has one
         super().__init__(f"{instance} at t = {time:.6g} s: {function} returned "
                          f"{_STATUS.get(status, status)}: {message or '(no message)'}")
 
@@ -100,14 +101,13 @@ class _Logger:
         name = instance.decode("utf-8", "replace") if isinstance(instance, bytes) else str(instance)
         self.messages.append((name, int(status), text))
 
-    def last(self, instance: str, min_status: int = 2) -> str:
-        for name, status, text in reversed(self.messages):
-            if name == instance and status >= min_status:
-                return text
-        for name, status, text in reversed(self.messages):
-            if name == instance:
-                return text
-        return ""
+    def last(self, instance: str, min_status: int = 1, keep: int = 4) -> str:
+        """The instance's latest messages (warnings and worse; the newest `keep`), oldest first."""
+        picked = [text for name, status, text in self.messages
+                  if name == instance and status >= min_status][-keep:]
+        if not picked:
+            picked = [text for name, status, text in self.messages if name == instance][-1:]
+        return " | ".join(picked)
 
     def warnings(self) -> list[str]:
         return [f"{n}: {t}" for n, s, t in self.messages if s == 1]
@@ -137,7 +137,8 @@ class Master:
     def __init__(self, ssp: str | Path, step_size: float | None = None,
                  algorithm: str = "gauss-seidel", record: Iterable[str] | None = None,
                  decimation: int = 1, parameters: dict[str, dict[str, Any]] | None = None,
-                 expected: dict[str, dict[str, str]] | None = None, init_sweeps: int = 0):
+                 expected: dict[str, dict[str, str]] | None = None, init_sweeps: int = 0,
+                 warm_up: bool = True):
         if algorithm not in ("gauss-seidel", "jacobi"):
             raise LigafabError(f"unknown co-simulation algorithm {algorithm!r} (allowed: gauss-seidel, jacobi)")
         self.ssp_path = Path(ssp)
@@ -151,6 +152,11 @@ class Master:
         self.overrides = parameters or {}
         self.expected = expected or {}
         self.init_sweeps = max(0, int(init_sweeps))
+        self.warm_up = float(self.system.warm_up) if warm_up else 0.0
+        self.warm = set(self.system.warm_components) if self.warm_up > 0 else set()
+        unknown = self.warm - {c.name for c in self.system.components}
+        if unknown:
+            raise LigafabError(f"{ssp}: warm-up components {', '.join(sorted(unknown))} are not in the system")
         self._tmp = Path(tempfile.mkdtemp(prefix="ligafab-master-"))
         self._logger = _Logger()
         self.instances: list[_Instance] = []
@@ -242,8 +248,9 @@ class Master:
 
         comps = {c.name: c for c in self.system.components}
         for inst in self.instances:
+            ts = t0 - self.warm_up if inst.name in self.warm else t0
             self._call(inst, "fmi2SetupExperiment",
-                       lambda inst=inst: inst.slave.setupExperiment(startTime=t0), t0)
+                       lambda inst=inst, ts=ts: inst.slave.setupExperiment(startTime=ts), ts)
             params = dict(comps[inst.name].parameters)
             params.update(self.overrides.get(inst.name, {}))
             self._apply_parameters(inst, params)
@@ -433,8 +440,31 @@ class Master:
         trace = np.empty((n_rec, len(cols)))
         times = t0 + h * self.decimation * np.arange(n_rec)
         all_cols = self.record is None
-        trace[0] = bus_np if all_cols else bus_np[cols]
 
+        # ---- warm-up (ligafab extension, SSP annotation): the warm components alone step from
+        # t0 - warm_up to t0 with the other components' t0 outputs held on the bus, e.g. the
+        # thermal actuators reach the steady state of their t0 currents before the mechanism
+        # loads the sliders (a device at rest is holding its position, not cooling from ambient)
+        if self.warm:
+            n_warm = int(round(self.warm_up / h))
+            warm_plan = [op for n in order if n in self.warm for op in sets[n] + steps[n] + gets[n]]
+            warm_owner = [n for n in order if n in self.warm
+                          for _ in range(len(sets[n]) + len(steps[n]) + len(gets[n]))]
+            for k in range(n_warm):
+                tcur.value = t0 - self.warm_up + k * h
+                for idx, (f, a, check) in enumerate(warm_plan):
+                    st = f(*a)
+                    if check and st > 1:
+                        err = SimulationError(warm_owner[idx], tcur.value, self._logger.last(warm_owner[idx]),
+                                              "fmi2DoStep (warm-up)", st)
+                        # one row: the system as it stood when the warm-up failed
+                        err.partial = Result(np.array([tcur.value]), rec_names,
+                                             (bus_np if all_cols else bus_np[cols]).copy()[None, :],
+                                             self._logger.warnings(), _time.perf_counter() - wall0,
+                                             0, self.algorithm, h)
+                        raise err
+
+        trace[0] = bus_np if all_cols else bus_np[cols]
         bar = None
         if progress:
             from tqdm import tqdm
@@ -450,9 +480,13 @@ class Master:
                     st = f(*a)
                     if check and st > 1:
                         k = next(i for i, op in enumerate(plan) if op[0] is f and op[1] is a)
-                        raise SimulationError(owner[k], tcur.value,
-                                              self._logger.last(owner[k]),
+                        err = SimulationError(owner[k], tcur.value, self._logger.last(owner[k]),
                                               fnames.get(id(plan[k]), "fmi2DoStep"), st)
+                        # the traces up to the last completed step, for the report
+                        err.partial = Result(times[:row], rec_names, trace[:row].copy(),
+                                             self._logger.warnings(), _time.perf_counter() - wall0,
+                                             step, self.algorithm, h)
+                        raise err
                 if (step + 1) % dec == 0:
                     if all_cols:
                         trace[row] = bus_np
@@ -498,9 +532,9 @@ class Master:
 def simulate(ssp: str | Path, step_size: float | None = None, stop_time: float | None = None,
              algorithm: str = "gauss-seidel", record: Iterable[str] | None = None,
              decimation: int = 1, progress: bool = False, parameters=None, expected=None,
-             init_sweeps: int = 0) -> Result:
+             init_sweeps: int = 0, warm_up: bool = True) -> Result:
     """Load, run and close: the one-call form of `Master`."""
     with Master(ssp, step_size=step_size, algorithm=algorithm, record=record,
                 decimation=decimation, parameters=parameters, expected=expected,
-                init_sweeps=init_sweeps) as m:
+                init_sweeps=init_sweeps, warm_up=warm_up) as m:
         return m.run(stop_time=stop_time, progress=progress)

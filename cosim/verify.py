@@ -39,9 +39,11 @@ from .system import (LIMBS, MODEL_FILES, SETS, build_system, drive_name, expecte
 
 REPORT_FORMAT = "ligafab.verify/1"
 DEFAULT_STEP = 1e-3          # s, communication step of the verification run
+WARM_UP = 0.25              # s the thermal actuators run before t0 (steady at the t0 currents)
 SETTLE_TIME = 0.3            # s simulated after the last waypoint so the last cycle completes
 WORKSPACE_SAMPLES = 200_000
 WORKSPACE_SEED = 20261213
+IC_CAP = 0.4975              # I_c = at most 0.995 I_m / 2 (the drive's ideal case needs I_m >= 2 I_c)
 SIDES_PER_SET = 2            # a set = two inversely symmetric actuators, one ThermalActuator each side
 MODELS = ("Drive", "ThermalActuator", "LinearMotor", "Manipulator")
 
@@ -215,7 +217,10 @@ def static_actuator(design, af) -> dict:
                        F_blocked=float(r.F_blocked), P=float(r.P), V=float(r.V), runaway=False)
         except ValueError as exc:
             out.update(runaway=True, message=str(exc))
-        out["contact_current"] = contact_current(vb, float(design.motor.engagement_gap), I)
+        gap = float(design.motor.engagement_gap)
+        half = 0.5 * float(design.motor.tooth_travel) / math.tan(float(design.motor.tooth_angle))
+        out["contact_current"] = contact_current(vb, gap, I)
+        out["flank_contact_current"] = contact_current(vb, gap + half, I)
         try:
             out["current_for_limit"] = float(thermal.current_for_temperature(
                 vb, float(design.targets.beam_temperature)))
@@ -288,31 +293,42 @@ def evaluate_targets(design, res, ports, static: dict, ws, pts, reach, af, stop_
                        "platform position error", f"at waypoint {k + 2} ({_pt(wp[k + 1])})",
                        "the sliders do not land the platform on the required point",
                        {"per_waypoint": [float(e) for e in errs]}))
-    # --- force margin along the whole path
+    # --- force margin along the whole path: in every drive cycle of a forward stroke (against
+    # the mechanism's load) the peak force the motor's engaged sets deliver through the wedge
+    # (eq 3.25) over the peak force the mechanism needs in that cycle; the worst cycle counts
     F_req = np.column_stack([res[f"Manipulator.{ports.mp_F[i]}"] for i in LIMBS])
     if ports.lm_F_avail:
-        F_av = np.column_stack([res[f"{lm_name(i)}.{ports.lm_F_avail}"] for i in LIMBS])
-        moving = t <= stop_path
-        m, n, j = T.force_margin(F_av[moving], F_req[moving])
-        stalled = []
-        if ports.lm_stall:
-            for i in LIMBS:
-                st = res[f"{lm_name(i)}.{ports.lm_stall}"]
-                if np.any(st > 0.5):
-                    stalled.append((i, float(t[int(np.argmax(st > 0.5))])))
+        worst = (math.inf, 0.0, 0)
+        n_cycles = 0
+        for j, i in enumerate(LIMBS):
+            F_av = res[f"{lm_name(i)}.{ports.lm_F_avail}"]
+            psi = res[f"{drive_name(i)}.psi"] if f"{drive_name(i)}.psi" in res else None
+            v = res[f"{drive_name(i)}.v_cmd"] if f"{drive_name(i)}.v_cmd" in res else None
+            if psi is None or v is None:
+                continue
+            fwd = (v > 0) & (F_req[:, j] > 0)
+            cyc = np.floor(psi + 1e-9)
+            for c in np.unique(cyc[fwd]):
+                sel = fwd & (cyc == c)
+                if sel.sum() < 3:
+                    continue
+                n_cycles += 1
+                ratio = float(F_av[sel].max() / F_req[sel, j].max())
+                if ratio < worst[0]:
+                    worst = (ratio, float(t[sel][0]), i)
         hint = "the motor cannot push the mechanism along the path"
-        if stalled:
-            hint += "; stalled: " + ", ".join(f"motor {i} at t = {ts:.3g} s" for i, ts in stalled)
         if static.get("F_at_required") is not None:
             hint += (f"; one actuator set gives {T.fmt(static['F_at_required'], 'N')} at the "
                      f"{T.fmt(static['required_deflection'], 'm')} deflection the teeth need")
-        tgt = T.lower("force_margin", tg.force_margin, m, "1", "available over required slider force",
-                      f"(limb {j + 1} at t = {t[moving][n]:.3g} s)", hint,
-                      {"stalled": stalled})
-        if stalled and tgt.passed:
-            tgt.passed = False
-            tgt.reason += f"; but motor {stalled[0][0]} stalled at t = {stalled[0][1]:.3g} s"
-        out.append(tgt)
+        stall = {i: float(res[f"{lm_name(i)}.{ports.lm_stall}"].mean()) for i in LIMBS} if ports.lm_stall else {}
+        if n_cycles == 0:
+            out.append(T.not_evaluated("force_margin", tg.force_margin, "1",
+                                       "no forward stroke against the load on the path", "lower"))
+        else:
+            out.append(T.lower("force_margin", tg.force_margin, worst[0], "1",
+                               "peak available over peak required slider force per drive cycle",
+                               f"(worst of {n_cycles} forward cycles: motor {worst[2]} at t = {worst[1]:.3g} s)",
+                               hint, {"stall_fraction": stall, "cycles": n_cycles}))
     else:
         out.append(T.not_evaluated("force_margin", tg.force_margin, "1",
                                    "the LinearMotor FMU has no available-force output", "lower"))
@@ -485,7 +501,7 @@ def prepare(stage: Stage, work: Path, step: float | None = None,
     motor_params = motor_parameters(design, af, mech, limits, P_start, static)
     for k, (v, unit, src, note) in motor_params[lm_name(1)].items():
         af.set("LinearMotor", k, v, unit, src, note + (" (limb 1; per limb in the .ssv)" if k == "x0" else ""))
-    drive_params(design, af, P_start, mech)
+    drive_params(design, af, static)
     af = af.restrict(declared)
     stage.af = af
 
@@ -508,7 +524,10 @@ def prepare(stage: Stage, work: Path, step: float | None = None,
     h = float(step or DEFAULT_STEP)
     stop_path = float(sum(design.trajectory.durations))
     stop = stop_path + SETTLE_TIME
-    system, ports = build_system(design.name, mds, af.parameters, mech.P0, stop, h)
+    system, ports = build_system(design.name, mds, af.parameters, mech.P0, stop, h,
+                                 per_instance={drive_name(i): {"limb": i} for i in LIMBS})
+    system.warm_up = WARM_UP
+    system.warm_components = [ta_name(i, k) for i in LIMBS for k in SETS]
     lm_vars = {vv.name for vv in mds["LinearMotor"].modelVariables if vv.causality == "parameter"}
     for i in LIMBS:
         comp = system.component(lm_name(i))
@@ -533,14 +552,30 @@ def _run_in(stage: Stage, work: Path, step, progress, fmu_overrides, ecos, log, 
 
     # --- co-simulation
     tic = time.perf_counter()
+    from .master import SimulationError
+    stopped = None
     with Master(ssp_path, algorithm="gauss-seidel", expected=expected_variables(ports),
                 init_sweeps=2) as master:
-        res = master.run(progress=progress, description=f"verify {design.name}")
+        try:
+            res = master.run(progress=progress, description=f"verify {design.name}")
+        except SimulationError as exc:
+            # a model left its valid domain mid-run (e.g. a slider slipped out of the workspace,
+            # a beam ran away thermally): the run stops there; the design fails with that reason
+            if exc.partial is None or len(exc.partial.time) < 1 or exc.status >= 4:
+                raise
+            stopped, res = exc, exc.partial
     stage.timings["cosim"] = time.perf_counter() - tic
 
     tic = time.perf_counter()
     ws, pts, reach = _manipulator_api_figures(design, af, mech, limits)
     targets = evaluate_targets(design, res, ports, static, ws, pts, reach, af, stop_path)
+    if stopped is not None:
+        tgt = T.Target("trajectory_completed", stop, float(stopped.time), -1.0, False,
+                       f"the co-simulation stopped at t = {stopped.time:.4g} s of {stop:.4g} s: "
+                       f"{stopped.instance} ({stopped.function}) reported: {stopped.message}; "
+                       "the other figures cover the completed part only", "s", "lower",
+                       {"instance": stopped.instance, "time": stopped.time, "message": stopped.message})
+        targets.insert(0, tgt)
     verdict = T.verdict(targets)
     stage.timings["targets"] = time.perf_counter() - tic
 
@@ -650,8 +685,25 @@ def motor_parameters(design, af, mech, limits, P_start, static: dict) -> dict[st
     return out
 
 
-def drive_params(design, af, P_start, mech) -> None:
-    """Drive parameters not already in the as-fabricated table (slider start positions)."""
-    for i in LIMBS:
-        af.set("Drive", f"x0_{i}", float(mech.P0 - P_start[i - 1]), "m",
-               "derived: P0 - P_i at the first waypoint (IK)")
+def drive_params(design, af, static: dict) -> None:
+    """Drive parameters that come from the actuator analysis.
+
+    I_c is the current at which a set first touches the slider. With sets 1/3 half a tooth from
+    the seated sets 2/4 (figs 5.3-5.4) that first contact is on the flank, half a tooth deep:
+    free displacement = engagement gap + tooth / (2 tan theta). The drive's triangular signals
+    (ideal case of eqs 5.1-5.7) need I_m >= 2 I_c, so I_c is capped just below I_m / 2.
+    The four-pair sequences (figs 5.3-5.4) are used: the reverse sets lock against the front
+    loading of the mechanism."""
+    I_m = float(design.actuator.drive_current)
+    I_flank = static.get("flank_contact_current")
+    cap = IC_CAP * I_m
+    if I_flank is None or I_flank > cap:
+        src = ("derived: capped at 0.995 I_m / 2 (eqs 5.5-5.7 need I_m >= 2 I_c); flank contact needs "
+               + (f"{I_flank:.3g} A" if I_flank else "more than I_m"))
+        I_c = cap
+    else:
+        src = "derived: steady d_free(I_c) = engagement gap + tooth / (2 tan theta)"
+        I_c = I_flank
+    af.set("Drive", "I_c", float(I_c), "A", src, "current at first contact (the thesis's Vc)")
+    af.set("Drive", "sequence", 1, "1", "verify: four pairs both ways (figs 5.3-5.4)",
+           "reverse sets lock against the mechanism's load")

@@ -4,14 +4,15 @@
 # four-layer stack the actuators are drawn in L2, which plates 20 um, and the air gap under them is
 # the 10 um L1 layer beneath: half as thick and five times the gap the sizing assumed.
 # `ligafab verify` must fail this design, on the beam temperature first.
+# Everything else is the default micromanipulator design.
 kind: design
 name: thesis-4.3
 process: uv-liga-4layer
-title: ch. 4.3 V-beam (sized for 40 um nickel, 2 um gap) on the four-layer stack
+title: ch. 4.3 V-beam (sized for 40 um nickel over a 2 um gap) on the four-layer stack
 source: dissertation ch. 3.1, table 3.2, ch. 3.6.2, ch. 4.3
 
 die:
-  size: 52 mm          # three motors with four 3 mm actuator sets in a row and 4.1 mm travel (layout; was 24 mm)
+  size: 54 mm          # the 3300 um actuator sets and the longer slider need more room than the default 52 mm
   dicing_lane: 100 um
   label: ligafab micromanipulator
 
@@ -19,14 +20,14 @@ die:
 actuator:
   layer: L2                   # plates 20 um (uv-liga-4layer), not the 40 um of the sizing
   beam_length: 3300 um        # ch. 4.3: 70 um free displacement at 600 K for 40 um x 10 um
-  beam_width: 10 um
+  beam_width: 10.1 um         # ch. 4.3: 10 um; drawn 0.1 um over the L2 rule (layout)
   beta: 3 deg
   n_pairs: 1                  # ch. 4.3: 13.82 mN at 35 um covers the 2.05 mN needed
-  pair_pitch: 60 um
+  pair_pitch: 60 um           # centre-to-centre spacing of arrayed V-beams
   anchor: {length: 200 um, width: 150 um}
   yoke: {width: 40 um}
   impactor: {length: 150 um, width: 60 um}
-  stop_gap: 15 um
+  stop_gap: 15 um             # clearance between impactor head and stop
   bond_pad: {size: 150 um}
   drive_current: 0.485 A      # ch. 4.3 operating current (0.25 W)
 
@@ -39,11 +40,11 @@ motor:
   travel: 4.1 mm
   friction: 0.53                    # mu between the contact teeth (ch. 4.3, [81])
   slider_width: 120 um
-  slider_length: 17.9 mm            # four 3 mm actuator sets in a row + 4.1 mm travel (layout; was 5.5 mm)
+  slider_length: 18.8 mm            # longer than the default: the 3300 um sets need it (layout: >= 18.744 mm)
   dimple: {size: 20 um, pitch: 400 um}
   support_beam: {length: 800 um, width: 12 um, folds: 2}   # 12 um: clears the 10 um rule after rotation
   cap: {length: 600 um, width: 200 um, anchor: 150 um}
-  engagement_gap: 10.5 um           # impactor-to-tooth clearance at rest (>= the 10 um min space of L2)
+  engagement_gap: 5 um              # impactor-to-tooth clearance at rest
   pads: 6
 
 # Pseudo-rigid-body mechanism (table 3.2; PRRRR limbs at phi = 90/210/330 deg).
