@@ -18,6 +18,15 @@ from ligafab.cosim.study import load_study, run_study
 DESIGN = Path(__file__).resolve().parents[1] / "recipes" / "designs" / "micromanipulator.yaml"
 
 
+def crash_once(design):
+    """slow_toy, except that the first worker process to evaluate friction above 0.55 dies."""
+    marker = Path(os.environ["LIGAFAB_TEST_MARKER"])
+    if design.motor.friction > 0.55 and not marker.exists():
+        marker.write_text("crashed")
+        os._exit(1)
+    return slow_toy(design)
+
+
 def slow_toy(design):
     """Margins that depend on the sample's overrides: beam length over 2.99 mm, friction below 0.6."""
     time.sleep(float(os.environ.get("LIGAFAB_TEST_DELAY", "0.08")))
@@ -82,7 +91,9 @@ def test_same_results_with_one_and_two_dask_workers_and_local(study, reference, 
         cluster, client = _cluster(n)
         try:
             out = tmp_path / f"dask{n}"
-            run = run_study(study, out, client=client, progress=False)
+            # one worker: by scheduler address (what `ligafab sweep --scheduler` does); two: a client
+            how = {"scheduler": cluster.scheduler_address} if n == 1 else {"client": client}
+            run = run_study(study, out, progress=False, **how)
             assert run.info["executor"] == "dask" and run.info["workers"] == n
         finally:
             client.close()
@@ -130,3 +141,14 @@ def test_unreachable_scheduler_fails_at_once(study, tmp_path):
     assert time.monotonic() - t0 < 6
     # nothing ran: the store has no samples
     assert stored(tmp_path / "out") == []
+
+
+def test_local_pool_survives_a_dying_worker(study, reference, tmp_path, monkeypatch):
+    """A local worker process that dies breaks the process pool: it is rebuilt and the samples it
+    held run again; the results equal the reference run."""
+    import dataclasses
+    monkeypatch.setenv("LIGAFAB_TEST_MARKER", str(tmp_path / "crashed"))
+    crashing = dataclasses.replace(study, evaluator="test_study_dask:crash_once")
+    run = run_study(crashing, tmp_path / "out", workers=2, progress=False)
+    assert (tmp_path / "crashed").exists() and run.info["pool_rebuilds"] >= 1
+    assert stored(tmp_path / "out") == stored(reference)

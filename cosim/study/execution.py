@@ -100,24 +100,35 @@ def run_local(study, design, todo, store_result, *, workers=None, chunk=1, windo
     queue.reverse()
     rebuilds = 0
     while queue:
+        broken = False
         with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn")) as pool:
             running = {}
-            try:
-                while queue or running:
-                    while queue and len(running) < window:
-                        part = queue.pop()
+            while (queue or running) and not broken:
+                while queue and len(running) < window and not broken:
+                    part = queue.pop()
+                    try:
                         running[pool.submit(evaluate_chunk, study, design, part)] = part
-                    done, _ = wait(running, return_when=FIRST_COMPLETED)
-                    for fut in done:
-                        part = running.pop(fut)
-                        for result in fut.result():
-                            store_result(result)
-            except BrokenProcessPool:
+                    except BrokenProcessPool:
+                        queue.append(part)
+                        broken = True
+                if not running:
+                    break
+                done, _ = wait(running, return_when=FIRST_COMPLETED)
+                for fut in done:
+                    try:
+                        results = fut.result()
+                    except BrokenProcessPool:
+                        broken = True  # a worker died: everything in flight runs again
+                        continue
+                    running.pop(fut)
+                    for result in results:
+                        store_result(result)
+            if broken:
+                queue.extend(running.values())
+                running.clear()
                 rebuilds += 1
                 if rebuilds > 3:
-                    raise LigafabError("local worker processes keep dying (pool broken 4 times)") from None
-                queue.extend(running.values())  # re-run what the dead pool held
-                running.clear()
+                    raise LigafabError("local worker processes keep dying (process pool broken 4 times)")
     return {"executor": "local", "workers": workers, "pool_rebuilds": rebuilds}
 
 
