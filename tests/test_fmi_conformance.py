@@ -221,35 +221,44 @@ def test_start_values_override_changes_binary_xml_and_token(tmp_path):
     assert res["y"][-1] == pytest.approx(2.0 * (1 - math.exp(-2.0)), rel=1e-9)
 
 
-REBUILDS = [(m, 3) for m in MODELS] + [("fixture_lag", 2)]   # cmake costs ~4 s a build: FMI 2 on the fixture
+REBUILDS = [(m, 3) for m in MODELS] + [("fixture_lag", 2)]   # FMI 2.0 SourceFiles path: on the fixture
 
 
-@pytest.mark.parametrize("folder, version", REBUILDS, ids=[f"{m}-fmi{v}" for m, v in REBUILDS])
-def test_fmpy_rebuilds_from_sources(folder, version, tmp_path):
-    """FMPy's own build (cmake; sources/ and the build description, or for FMI 2.0 the
-    CoSimulation SourceFiles, only) gives a binary that computes the same outputs as ours."""
+def _rebuild_with_fmpy(folder, version, tmp_path):
     from fmpy.build import build_platform_binary
 
-    if shutil.which("cmake") is None:
-        pytest.fail("cmake is needed by fmpy's build_platform_binary")
-    path = fs.fmu(folder, version)
-    unz = tmp_path / "unzipped"
-    with zipfile.ZipFile(path) as z:
+    unz = tmp_path / f"{folder}-{version}"
+    with zipfile.ZipFile(fs.fmu(folder, version)) as z:
         z.extractall(unz)
     so = next((unz / "binaries").rglob("*.so"))
     so.unlink()
-    (tmp_path / "build").mkdir()
-    build_platform_binary(unz, build_dir=tmp_path / "build")
-    assert so.exists()
-    rebuilt = tmp_path / "rebuilt.fmu"
+    (unz.parent / f"build-{folder}-{version}").mkdir()
+    build_platform_binary(unz, build_dir=unz.parent / f"build-{folder}-{version}")
+    assert so.exists(), folder
+    rebuilt = tmp_path / f"{folder}-{version}.fmu"
     with zipfile.ZipFile(rebuilt, "w") as z:
         for f in sorted(unz.rglob("*")):
             if f.is_file():
                 z.write(f, f.relative_to(unz).as_posix())
-    ours = _fmpy_run(folder, version)
-    theirs = _fmpy_run(folder, version, rebuilt)
-    for k, x in ours.items():
-        assert theirs[k] == pytest.approx(x, rel=1e-9, abs=1e-300), k
+    return rebuilt
+
+
+def test_fmpy_rebuilds_from_sources(tmp_path):
+    """FMPy's own build (cmake; sources/ and buildDescription.xml, or for FMI 2.0 the CoSimulation
+    SourceFiles, only) gives binaries that compute the same outputs as ours (builds run in parallel)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    if shutil.which("cmake") is None:
+        pytest.fail("cmake is needed by fmpy's build_platform_binary")
+    for folder, version in REBUILDS:
+        fs.fmu(folder, version)  # our builds first (not thread-safe caches)
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        rebuilt = list(pool.map(lambda fv: _rebuild_with_fmpy(*fv, tmp_path), REBUILDS))
+    for (folder, version), path in zip(REBUILDS, rebuilt):
+        ours = _fmpy_run(folder, version)
+        theirs = _fmpy_run(folder, version, path)
+        for k, x in ours.items():
+            assert theirs[k] == pytest.approx(x, rel=1e-9, abs=1e-300), (folder, version, k)
 
 
 def test_two_instances_in_one_process_are_independent():
