@@ -19,6 +19,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import timeit
 from pathlib import Path
 
 TARGET_BUILD = 0.5
@@ -47,13 +48,7 @@ print(json.dumps({"import_loader": t1 - t0, "import_layout": t2 - t1, "load": t3
 
 
 def _best(fn, repeat):
-    best = None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        dt = time.perf_counter() - t0
-        best = dt if best is None else min(best, dt)
-    return best
+    return min(timeit.repeat(fn, number=1, repeat=repeat))
 
 
 def main(argv=None) -> int:

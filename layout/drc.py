@@ -204,8 +204,9 @@ def _enclosure(outer, inner, o_name, i_name, d_um, dbu, limit) -> list:
     if landing.is_empty():
         return []
     free = (inner - outer).sized(2)
-    pairs = outer.enclosing_check(landing, int(round(d_um / dbu)), False, db.Metrics.Euclidian,
-                                  limit, None, None)
+    carriers = outer.interacting(landing)      # only the shapes the L3 parts sit on (fast)
+    pairs = carriers.enclosing_check(landing, int(round(d_um / dbu)), False, db.Metrics.Euclidian,
+                                     limit, None, None)
     out = []
     for v in _from_pairs(pairs, "enclosure", i_name, d_um, dbu, f"{i_name} in {o_name}"):
         (ax1, ay1, ax2, ay2), (bx1, by1, bx2, by2) = v.edges

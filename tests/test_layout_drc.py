@@ -119,3 +119,31 @@ def test_shipped_deck_loads_with_80_degree_limit():
     assert deck.angle_limit == pytest.approx(80.0)
     assert deck.grid == pytest.approx(0.001)
     assert all(w.get("reason") for w in deck.waivers)
+
+
+def test_trapezoid_variant_8_2_mm_is_clean_and_reads_back(tmp_path):
+    """Isosceles-trapezoid teeth serve both directions: 8.2 mm travel (ch. 3.1.2)."""
+    from ligafab.layout import masks
+    from ligafab.layout.measure import measure
+    from ligafab.process.recipes import default_design_path, load_design
+    text = default_design_path().read_text()
+    for old, new in (("tooth_profile: right-triangle ", "tooth_profile: isosceles-trapezoid "),
+                     ("  travel: 4.1 mm", "  travel: 8.2 mm"),
+                     ("  slider_length: 17.9 mm", "  slider_length: 21.1 mm"),
+                     ("  size: 52 mm", "  size: 62 mm")):
+        assert old in text
+        text = text.replace(old, new)
+    path = tmp_path / "designs" / "tz.yaml"
+    path.parent.mkdir()
+    path.write_text(text)
+    design = load_design(path)
+    dev, top = masks.build(design)
+    gds = tmp_path / "tz.gds"
+    writer.write_gds(writer.to_library(top, masks.layer_map(dev)), gds)
+    res = drc.check(gds, dev)
+    assert res.clean, res.report()
+    m = measure(gds)
+    assert m["tooth_travel"] == pytest.approx(20e-6, abs=1e-9)
+    assert m["tooth_angle"] == pytest.approx(math.radians(30), abs=1e-4)
+    # both faces of every trapezoid tooth slope: twice the faces of the right-triangle slider
+    assert m["n_teeth_faces"] % 2 == 0
