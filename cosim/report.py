@@ -31,7 +31,7 @@ def _plt():
 def _save(fig, path: Path) -> bytes:
     plt = _plt()
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=90, metadata=_PNG_META)
+    fig.savefig(buf, format="png", dpi=80, metadata=_PNG_META, pil_kwargs={"compress_level": 1})
     plt.close(fig)
     data = buf.getvalue()
     from ligafab.atomic import write_bytes
@@ -43,6 +43,7 @@ def plot_forces(t, F_req, F_avail, path: Path, margin: float | None = None) -> b
     plt = _plt()
     n = F_req.shape[1]
     fig, axes = plt.subplots(n, 1, figsize=(7.5, 1.9 * n + 0.6), sharex=True)
+    fig.subplots_adjust(left=0.11, right=0.98, top=0.93, bottom=0.08, hspace=0.12)
     axes = np.atleast_1d(axes)
     for i, ax in enumerate(axes):
         ax.plot(t, F_req[:, i] * 1e3, color="C3", lw=1.2, label="required (mechanism)")
@@ -56,13 +57,13 @@ def plot_forces(t, F_req, F_avail, path: Path, margin: float | None = None) -> b
     axes[0].legend(loc="upper right", fontsize=7, ncol=3)
     axes[-1].set_xlabel("time (s)")
     fig.suptitle("Slider force: required by the mechanism vs available from the motor", fontsize=10)
-    fig.tight_layout()
     return _save(fig, path)
 
 
 def plot_temperatures(t, T: dict[str, np.ndarray], limit: float, path: Path) -> bytes:
     plt = _plt()
     fig, ax = plt.subplots(figsize=(7.5, 3.2))
+    fig.subplots_adjust(left=0.1, right=0.98, top=0.9, bottom=0.15)
     for name, series in T.items():
         ax.plot(t, series, lw=0.7, label=name)
     ax.axhline(limit, color="k", ls="--", lw=1, label=f"limit {limit:g} K")
@@ -71,13 +72,13 @@ def plot_temperatures(t, T: dict[str, np.ndarray], limit: float, path: Path) -> 
     ax.grid(alpha=0.3)
     ax.legend(fontsize=6, ncol=5, loc="upper right")
     ax.set_title("V-beam peak temperature, every actuator set", fontsize=10)
-    fig.tight_layout()
     return _save(fig, path)
 
 
 def plot_sliders(t, x: np.ndarray, x_cmd: np.ndarray | None, path: Path) -> bytes:
     plt = _plt()
     fig, ax = plt.subplots(figsize=(7.5, 3.2))
+    fig.subplots_adjust(left=0.1, right=0.98, top=0.9, bottom=0.15)
     for i in range(x.shape[1]):
         ax.plot(t, x[:, i] * 1e6, lw=1.0, color=f"C{i}", label=f"slider {i + 1}")
         if x_cmd is not None:
@@ -87,13 +88,13 @@ def plot_sliders(t, x: np.ndarray, x_cmd: np.ndarray | None, path: Path) -> byte
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, ncol=3)
     ax.set_title("Slider positions (forward = toward the platform)", fontsize=10)
-    fig.tight_layout()
     return _save(fig, path)
 
 
 def plot_path(Q: np.ndarray, Q_cmd: np.ndarray | None, waypoints, path: Path) -> bytes:
     plt = _plt()
     fig = plt.figure(figsize=(5.5, 4.6))
+    fig.subplots_adjust(left=0.0, right=0.95, top=0.93, bottom=0.05)
     ax = fig.add_subplot(projection="3d")
     ax.plot(Q[:, 0] * 1e6, Q[:, 1] * 1e6, Q[:, 2] * 1e6, lw=1.2, color="C0", label="platform")
     if Q_cmd is not None:
@@ -106,17 +107,17 @@ def plot_path(Q: np.ndarray, Q_cmd: np.ndarray | None, waypoints, path: Path) ->
     ax.set_zlabel("Z (um)")
     ax.legend(fontsize=7)
     ax.set_title("Platform path", fontsize=10)
-    fig.tight_layout()
     return _save(fig, path)
 
 
 def plot_workspace(points: np.ndarray, reach_points, reachable, path: Path, pi: float) -> bytes:
     plt = _plt()
     fig = plt.figure(figsize=(5.5, 4.6))
+    fig.subplots_adjust(left=0.0, right=0.95, top=0.93, bottom=0.05)
     ax = fig.add_subplot(projection="3d")
     pts = np.asarray(points)
-    if len(pts) > 6000:
-        pts = pts[:: int(math.ceil(len(pts) / 6000))]
+    if len(pts) > 3000:
+        pts = pts[:: int(math.ceil(len(pts) / 3000))]
     if len(pts):
         ax.scatter(pts[:, 0] * 1e6, pts[:, 1] * 1e6, pts[:, 2] * 1e6, s=0.6, alpha=0.25, color="C0")
     rp = np.asarray(reach_points, dtype=float).reshape(-1, 3) * 1e6
@@ -129,7 +130,6 @@ def plot_workspace(points: np.ndarray, reach_points, reachable, path: Path, pi: 
     ax.set_ylabel("Y (um)")
     ax.set_zlabel("Z (um)")
     ax.set_title(f"Workspace (Monte Carlo), PI = {pi:.4g}", fontsize=10)
-    fig.tight_layout()
     return _save(fig, path)
 
 
