@@ -29,7 +29,7 @@ def crash_once(design):
 
 def slow_toy(design):
     """Margins that depend on the sample's overrides: beam length over 2.99 mm, friction below 0.6."""
-    time.sleep(float(os.environ.get("LIGAFAB_TEST_DELAY", "0.08")))
+    time.sleep(float(os.environ.get("LIGAFAB_TEST_DELAY", "0.05")))
     m = {"length": (design.actuator.beam_length - 2.99e-3) / 2.99e-3 * 100,
          "friction": 0.6 - design.motor.friction,
          "thickness": design.metrology.thickness["L2"] / 20e-6 - 0.95}
