@@ -434,13 +434,28 @@ def check_fit(dev: P.DeviceParams, arm_cell: Cell, space: float) -> None:
                  f">= {space / 2:g} um clearance (angles further apart)")
     fi = frame_inner(dev.die) - space
     need = 0.0
+    boxes = [label_box(dev.die)] if dev.die.label else []
+    h = dev.die.mark_size / 2
+    boxes += [(x - h, y - h, x + h, y + h) for _, (x, y) in mark_positions(dev.die)]
+    polys = [p for layer in ("L1", "L2", "L3", "L4") for p in arm_cell.flat(layer)]
     for phi in dev.phi:
         cs, sn = math.cos(phi), math.sin(phi)
-        xy = pts @ np.array([[cs, sn], [-sn, cs]])
+        rot = np.array([[cs, sn], [-sn, cs]])
+        xy = pts @ rot
         need = max(need, float(np.max(np.abs(xy))))
+        for p in polys:
+            q = p @ rot
+            lo, hi = q.min(axis=0), q.max(axis=0)
+            for x0, y0, x1, y1 in boxes:
+                if lo[0] < x1 + space and hi[0] > x0 - space and lo[1] < y1 + space and \
+                        hi[1] > y0 - space:
+                    dev.fail("die.size", f"the arm at {math.degrees(phi):g} deg runs into the die "
+                             f"label or an alignment mark near ({(x0 + x1) / 2000:.2f}, "
+                             f"{(y0 + y1) / 2000:.2f}) mm", "a larger die")
     if need > fi:
+        grow = 2 * (need + space + dev.die.dicing_lane + dev.die.frame_width) / 1000
         dev.fail("die.size", f"{dev.die.size / 1000:g} mm die cannot hold the three limbs and "
-                 f"motors (they reach {need / 1000:.3f} mm from the centre)", f">= {2 * (need + space + dev.die.dicing_lane + dev.die.frame_width) / 1000:.3f} mm")
+                 f"motors (they reach {need / 1000:.3f} mm from the centre)", f">= {grow:.3f} mm")
 
 
 def build_die(dev: P.DeviceParams) -> Cell:

@@ -38,7 +38,7 @@ def _key(obj, prefix: str) -> str:
     """Deterministic short cell name from the parameter values (repr of rounded floats)."""
     def norm(v):
         if isinstance(v, float):
-            return f"{v:.6f}"
+            return repr(float(v))
         if dataclasses.is_dataclass(v):
             return tuple(norm(getattr(v, f.name)) for f in dataclasses.fields(v))
         if isinstance(v, (tuple, list)):

@@ -1,7 +1,6 @@
 """Open area: exact union area of the clear regions, against independent computations."""
 from __future__ import annotations
 
-import json
 
 import klayout.db as kdb
 import numpy as np
