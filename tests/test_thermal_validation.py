@@ -63,14 +63,19 @@ def test_bad_operating_points():
 
 
 def test_runaway_is_an_error_not_a_crash():
-    # with a 10 um gap the losses fall below the resistance rise at a few amperes: no steady state
+    # with a 10 um gap the losses fall below the resistance rise: no steady state below 3000 K
+    # (nickel melts at 1728 K); the transient runs on, warns, and discards a step whose field
+    # passes the 1e4 K numerical guard
     with pytest.warns(ModelWarning):
         vb = th.VBeam(**{**GOOD, "gap": 10e-6})
     with pytest.raises(ValueError, match="no steady state"):
         th.steady(vb, 3.0)
+    with pytest.warns(ModelWarning, match="melting point"):
+        tr = th.transient(vb, np.linspace(0.0, 1.0, 101), 1.5)
+    assert tr.T_max[-1] > 3000.0
     tr_bad = None
     with pytest.raises(ValueError, match="did not converge"):
-        tr_bad = th.transient(vb, [0.0, 10.0], 3.0)
+        tr_bad = th.transient(vb, [0.0, 10.0], 8.0)
     assert tr_bad is None
 
 

@@ -30,7 +30,9 @@
 /* Numerics */
 #define TA_NEWTON_TOL 1e-8   /* K, on the largest Newton correction */
 #define TA_NEWTON_MAX 60
-#define TA_T_LIMIT 3000.0    /* K: a field beyond this (nickel melts at 1728 K) counts as a runaway */
+#define TA_T_LIMIT 1e4       /* K: numerical guard: a field beyond this counts as a runaway */
+#define TA_T_STEADY_MAX 3000.0 /* K: steady states above this are reported as a runaway (nickel
+                                  melts at 1728 K; eqs 3.17-3.21 are fits far below that) */
 #define TA_T_MELT 1728.0     /* K: melting point of nickel (warning) */
 #define TA_SPLIT_DEPTH 10    /* a failed step is retried as halves down to h / 2^10 */
 
@@ -361,6 +363,7 @@ lf_status ta_solver_steady(ta_solver *s, double I, const lf_logger *log)
 {
     const double J2 = current_density_sq(s, I);
     double *T = s->w0;
+    int i;
 
     if (!isfinite(I))
         return lf_log(log, LF_ERROR, "I = %g A: the current must be finite", I);
@@ -370,7 +373,11 @@ lf_status ta_solver_steady(ta_solver *s, double I, const lf_logger *log)
     if (!(solve_stage(s, J2, 0.0, NULL, T) == 0 && !below_ambient(s, T))
         && !(pseudo_transient(s, J2, T) == 0 && !below_ambient(s, T)))
         return lf_log(log, LF_ERROR, "no steady state at I = %g A: thermal runaway (Joule heating "
-                      "outgrows the losses below %g K)", I, TA_T_LIMIT);
+                      "outgrows the losses)", I);
+    for (i = 1; i <= s->n; i++)
+        if (T[i] > TA_T_STEADY_MAX)
+            return lf_log(log, LF_ERROR, "no steady state below %g K at I = %g A: thermal runaway "
+                          "(nickel melts at %g K)", TA_T_STEADY_MAX, I, TA_T_MELT);
     memcpy(s->T, T, (size_t)(s->n + 1) * sizeof(double));
     return LF_OK;
 }

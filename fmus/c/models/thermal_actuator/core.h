@@ -18,6 +18,11 @@
  * (2 * two half steps - one full step): second order, L-stable, stable for any step.
  * Outputs: eqs 3.4-3.10 (eq 3.9 read with L'_total^2), 3.11-3.15 (tanh/secant form), 4.1.
  * Units SI throughout; beta in rad; temperatures in K.
+ *
+ * Limits: a steady state above 3000 K is reported as a thermal runaway (LF_ERROR); a transient runs
+ * on above the melting point (1728 K, logged warning, once per solver) and a step whose field would
+ * pass 1e4 K is discarded (LF_DISCARD, state kept). A step whose Newton iteration fails is retried
+ * as halves (down to h/1024) before it is discarded.
  */
 #ifndef TA_CORE_H
 #define TA_CORE_H
