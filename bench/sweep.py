@@ -31,6 +31,28 @@ vary:
 """
 
 
+def _burn(n: int) -> int:
+    x = 0
+    for i in range(n):
+        x += i * i
+    return x
+
+
+def machine_scaling(tasks: int = 8, n: int = 2_000_000) -> float:
+    """Throughput ratio of a pure CPU loop on 2 vs 1 processes: what the machine gives right now
+    (other jobs on the same cores lower it; a study cannot scale better than this)."""
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+    rates = []
+    for w in (1, 2):
+        with ProcessPoolExecutor(w, mp_context=mp.get_context("spawn")) as pool:
+            list(pool.map(_burn, [10] * w))
+            t0 = time.perf_counter()
+            list(pool.map(_burn, [n] * tasks))
+            rates.append(tasks / (time.perf_counter() - t0))
+    return rates[1] / rates[0]
+
+
 def default_evaluator() -> str:
     from ligafab.cosim.study.evaluators import check_evaluator_name
     return "verify" if check_evaluator_name("verify") is None else "cheap"
@@ -72,7 +94,10 @@ def main(argv=None) -> int:
         study = load_study(path)
     print(f"bench/sweep.py: evaluator {evaluator}, {samples} samples, {chunk} per task, "
           f"{os.cpu_count()} cores, local process pool")
+    load = os.getloadavg()[0]
+    before = machine_scaling()
     results = [measure(study, w, chunk) for w in (1, 2)]
+    after = machine_scaling()
     for r in results:
         print(f"  {r['workers']} worker(s): {r['steady']:8.2f} samples/s steady, "
               f"{r['overall']:8.2f} samples/s overall ({r['wall']:.2f} s); verdicts "
@@ -82,6 +107,8 @@ def main(argv=None) -> int:
     ratio = results[1]["steady"] / results[0]["steady"]
     overall = results[1]["overall"] / results[0]["overall"]
     print(f"  scaling 1 -> 2 workers: {ratio:.2f}x steady, {overall:.2f}x overall (target >= 1.8x)")
+    print(f"  machine: a pure CPU loop scales {before:.2f}x before and {after:.2f}x after "
+          f"(load average {load:.2f} at the start); below ~1.9x other jobs share the cores")
     return 0
 
 
