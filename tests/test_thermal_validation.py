@@ -163,3 +163,22 @@ def test_current_for_temperature_limits():
         assert float(th.steady(vb, hot).T_max) == pytest.approx(2000.0, abs=1e-5)
     with pytest.raises(ValueError, match="not reached"), pytest.warns(ModelWarning):
         th.current_for_temperature(vb, 3500.0)
+
+
+def test_pulsed_drive_at_a_millisecond_step_is_accurate():
+    # the verification run couples at 1 ms: a 50 Hz square-wave drive (edges on the grid) must
+    # follow a 10 us reference within 0.5 %, and halving the step must cut the error ~4x (2nd order)
+    vb = th.VBeam(**GOOD)
+
+    def run(per_ms):
+        k = np.arange(0, 100 * per_ms + 1)
+        current = np.where((k // (10 * per_ms)) % 2 == 0, 0.485, 0.0)
+        return th.transient(vb, k / (1000.0 * per_ms), current, 20e-6)
+
+    ref, coarse, half = run(100), run(1), run(2)
+    errs = []
+    for r, stride in ((coarse, 100), (half, 50)):
+        errs.append(max(np.max(np.abs(getattr(r, n) - getattr(ref, n)[::stride]))
+                        / np.max(np.abs(getattr(ref, n))) for n in ("d_free", "F", "T_max")))
+    assert errs[0] < 5e-3
+    assert 3.0 < errs[0] / errs[1] < 5.0
