@@ -105,3 +105,25 @@ def test_cli_masks(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "actuator.beam_width" in err and "pair_pitch" in err
     assert not (tmp_path / "bad").exists()
+
+
+def test_a_motor_wires_its_16_anchors_onto_6_pads(written):
+    """Ch. 3.1: symmetry on both sides of the slider joins 16 bond pads into 6 per motor."""
+    import klayout.db as kdb
+    _, out, manifest = written
+    layout = kdb.Layout()
+    layout.read(str(out / manifest["combined"]["file"]))
+    motor = next(c for c in layout.each_cell() if c.name.startswith("MOTOR_"))
+    l1, l2 = layout.find_layer(1, 0), layout.find_layer(2, 0)
+    it = motor.begin_shapes_rec(l2)
+    for moving in ("VBEAM_*", "SLIDER_*", "SUPPORT_*"):      # beams and the slider carry no net
+        it.unselect_cells(moving)
+    copper = kdb.Region(it).merged()
+    nets = [p for p in copper.each() if p.area() * layout.dbu ** 2 > 5e4]   # > 0.05 mm^2
+    anchors_it = motor.begin_shapes_rec(l1)
+    anchors_it.unselect_all_cells()
+    anchors_it.select_cells("ACT_*")
+    anchors = kdb.Region(anchors_it).merged()
+    per_net = sorted(anchors.interacting(kdb.Region(p)).count() for p in nets)
+    assert per_net == [2, 2, 2, 2, 4, 4]          # 4 drive signals, 2 returns: 16 anchors, 6 pads
+    assert len(nets) == 6                         # one bond pad on each net
