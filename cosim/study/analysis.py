@@ -87,6 +87,10 @@ def summarize(study, rows: list[dict], worst: int = 10) -> dict:
                            "limiting_target": limiting, "inputs": r["inputs"], "error": r["error"]})
 
     return {"study": study.name, "title": study.title, "design": study.design_file,
+            "study_file": study.file, "digest": study.digest,
+            "varied": [{"path": v.path, "distribution": v.distribution, "relative": v.relative,
+                        "params_si": dict(v.params)} for v in study.varied],
+            "grid": [{"path": a.path, "values_si": list(a.values)} for a in study.grid],
             "evaluator": study.evaluator, "seed": study.seed, "samples": n, "size": study.size,
             "passed": passed, "errors": errors,
             "yield": passed / n if n else None,

@@ -53,8 +53,9 @@ def evaluate_sample(study, source, index: int) -> dict:
                              for k, v in dict(out.get("margins", {})).items()}
     except Exception as exc:  # one bad sample is a result ('error'), not the end of the study
         text = f"{type(exc).__name__}: {exc}"
-        if not isinstance(exc, (LigafabError, ValueError)):
-            text += " | " + traceback.format_exc(limit=3).strip().splitlines()[-1]
+        if not isinstance(exc, (LigafabError, ValueError)):  # a bug somewhere: say where
+            frame = traceback.extract_tb(exc.__traceback__)[-1]
+            text += f" (at {frame.filename}:{frame.lineno})"
         result["error"] = text
     result["elapsed"] = time.perf_counter() - start
     return result
