@@ -6,6 +6,11 @@ Current mapping (see core.h): the thesis's triangular voltages with levels Vm (i
 tooth root) and Vc (first contact) become triangular currents with levels I_m and I_c; eqs 5.1-5.7
 only use the instants a linear ramp crosses those levels, so they hold unchanged.
 
+With `exponent` n the current is I = I_m L^(1/n) for a triangular drive level L (n = 2: triangular
+Joule power, for which a V-beam's displacement is close to linear in time as fig 5.5 assumes) and
+Vc/Vm = (I_c/I_m)^n. Lock sets (1-2 backward, 3-4 forward with four pairs) follow the reversed
+triangle with its fast edge collapsed onto the seat instant (see core.h).
+
 The signals are functions of the cycle phase psi = (x_cmd - x_cmd(0)) / tooth, so the drive
 frequency is v / tooth at every speed and the last cycle is the partial one the remaining travel
 needs. At psi = 0 sets 2 and 4 are seated (I_m), sets 1 and 3 at first contact (I_c).
@@ -39,7 +44,7 @@ class _CParams(ctypes.Structure):
                 ("durations", ctypes.c_double * (MAX_WAYPOINTS - 1)),
                 ("accel", ctypes.c_double), ("mech", _CMech), ("limb", ctypes.c_int),
                 ("tooth", ctypes.c_double), ("I_m", ctypes.c_double), ("I_c", ctypes.c_double),
-                ("sequence", ctypes.c_int)]
+                ("exponent", ctypes.c_double), ("sequence", ctypes.c_int)]
 
 
 @dataclass(frozen=True)
@@ -53,6 +58,7 @@ class DriveParams:
     tooth: float = 20e-6
     I_m: float = 0.485
     I_c: float = 0.2
+    exponent: float = 1.0        # I = I_m L^(1/n): 1 triangular currents, 2 triangular power
     sequence: str = "four_pairs_backward"
 
     def _c(self) -> _CParams:
@@ -69,7 +75,7 @@ class DriveParams:
             raise ValueError(f"sequence = {self.sequence!r}: allowed {sorted(SEQUENCES)}")
         if not isinstance(self.limb, int) or isinstance(self.limb, bool):
             raise ValueError(f"limb = {self.limb!r}: must be 1, 2 or 3")
-        for name in ("acceleration", "tooth", "I_m", "I_c"):
+        for name in ("acceleration", "tooth", "I_m", "I_c", "exponent"):
             if not isinstance(getattr(self, name), (int, float)):
                 raise ValueError(f"{name} = {getattr(self, name)!r}: must be a number")
         p = _CParams()
@@ -84,6 +90,7 @@ class DriveParams:
         p.tooth = float(self.tooth)
         p.I_m = float(self.I_m)
         p.I_c = float(self.I_c)
+        p.exponent = float(self.exponent)
         p.sequence = SEQUENCES[self.sequence]
         return p
 
@@ -105,10 +112,11 @@ def _lib() -> ctypes.CDLL:
     lib.dr_duty_phase.restype = ctypes.c_int
     lib.dr_duty_phase.argtypes = [ctypes.c_double] * 6 + [_DBL_P] * 4 + [ctypes.c_void_p]
     lib.dr_ideal.restype = ctypes.c_int
-    lib.dr_ideal.argtypes = [ctypes.c_double, ctypes.c_double, _DBL_P, _DBL_P, ctypes.c_void_p]
+    lib.dr_ideal.argtypes = [ctypes.c_double] * 3 + [_DBL_P, _DBL_P, ctypes.c_void_p]
     lib.dr_currents_batch.restype = ctypes.c_int
     lib.dr_currents_batch.argtypes = [ctypes.c_size_t, _DBL_P, _INT_P, ctypes.c_double,
-                                      ctypes.c_double, ctypes.c_int, _DBL_P, ctypes.c_void_p]
+                                      ctypes.c_double, ctypes.c_double, ctypes.c_int, _DBL_P,
+                                      ctypes.c_void_p]
     lib.dr_evaluate.restype = ctypes.c_int
     lib.dr_evaluate.argtypes = [ctypes.POINTER(_CParams), ctypes.c_size_t, _DBL_P, _DBL_P, _INT_P,
                                 ctypes.c_void_p]
@@ -138,10 +146,12 @@ def duty_phase(Vm1: float, Vc1: float, s1: float, Vm2: float, Vc2: float, s2: fl
     return tuple(o.value for o in outs)
 
 
-def ideal_duty_phase(I_m: float, I_c: float) -> tuple[float, float]:
-    """Ideal case of eqs 5.1-5.7: (duty = I_m/(2 (I_m - I_c)), phase = 180 deg); needs I_m >= 2 I_c."""
+def ideal_duty_phase(I_m: float, I_c: float, exponent: float = 1.0) -> tuple[float, float]:
+    """Ideal case of eqs 5.1-5.7 with Vc/Vm = (I_c/I_m)^exponent: (duty = Vm/(2 (Vm - Vc)),
+    phase = 180 deg); needs Vm >= 2 Vc."""
     duty, phase = ctypes.c_double(), ctypes.c_double()
-    _call("dr_ideal", _num("I_m", I_m), _num("I_c", I_c), ctypes.byref(duty), ctypes.byref(phase))
+    _call("dr_ideal", _num("I_m", I_m), _num("I_c", I_c), _num("exponent", exponent),
+          ctypes.byref(duty), ctypes.byref(phase))
     return duty.value, phase.value
 
 
@@ -153,8 +163,10 @@ def frequency(v, tooth: float):
     return np.abs(np.asarray(v, dtype=float)) / tooth
 
 
-def currents(psi, I_m: float, I_c: float, sequence: str = "four_pairs", direction=None) -> np.ndarray:
-    """The four set currents (n, 4) at cycle phases psi (see the module docstring)."""
+def currents(psi, I_m: float, I_c: float, sequence: str = "four_pairs", direction=None,
+             exponent: float = 1.0) -> np.ndarray:
+    """The four set currents (n, 4) at cycle phases psi (see the module docstring); direction
+    (+1 / -1, scalar or per point) chooses the driving and the locking sets."""
     if sequence not in SEQUENCES:
         raise ValueError(f"sequence = {sequence!r}: allowed {sorted(SEQUENCES)}")
     p = np.ascontiguousarray(np.asarray(psi, dtype=float).reshape(-1))
@@ -164,7 +176,7 @@ def currents(psi, I_m: float, I_c: float, sequence: str = "four_pairs", directio
     out = np.empty((p.size, 4))
     _call("dr_currents_batch", p.size, p.ctypes.data_as(_DBL_P),
           None if d is None else d.ctypes.data_as(_INT_P), _num("I_m", I_m), _num("I_c", I_c),
-          SEQUENCES[sequence], out.ctypes.data_as(_DBL_P))
+          _num("exponent", exponent), SEQUENCES[sequence], out.ctypes.data_as(_DBL_P))
     return out
 
 

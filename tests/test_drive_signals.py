@@ -79,15 +79,27 @@ def test_frequency_is_velocity_over_tooth_and_signals_are_the_thesis_triangles(p
     np.testing.assert_allclose(sig.v_cmd[inner], v[inner], rtol=2e-3, atol=1e-9)
     np.testing.assert_allclose(sig.f_drive, np.abs(sig.v_cmd) / 20e-6, rtol=1e-12)
     assert sig.f_drive.max() == pytest.approx(np.abs(v).max() / 20e-6, rel=2e-3)
-    # the signals: triangles of duty I_m/(2(I_m - I_c)), 180 deg apart, over psi = int f dt
+    # the signals: triangles of duty I_m/(2(I_m - I_c)), 180 deg apart, over psi = int f dt;
+    # the sets of the other direction lock with the reversed triangle (fig 5.2), held at 0 over
+    # its fast edge (core.h)
     duty = 0.485 / (2 * (0.485 - 0.2))
     psi = (s - s[0]) / 20e-6
     c = 0.2 / 0.485
-    np.testing.assert_allclose(sig.I[:, 0], triangle(psi + c * duty, duty, 0.485), atol=1e-9)
-    np.testing.assert_allclose(sig.I[:, 1], triangle(psi + c * duty + 0.5, duty, 0.485), atol=1e-9)
-    # reverse sets: the same triangle reversed in time (fig 5.2)
-    np.testing.assert_allclose(sig.I[:, 2], triangle(c * duty - psi, duty, 0.485), atol=1e-9)
-    np.testing.assert_allclose(sig.I[:, 3], triangle(duty - psi, duty, 0.485), atol=1e-9)
+    dirs = sig.direction.copy()
+    last = 1
+    for i, d in enumerate(dirs):
+        last = d if d != 0 else last
+        dirs[i] = last
+    tri = lambda u: triangle(u, duty, 0.485)
+    lock = lambda u: np.where(np.mod(u, 1.0) <= duty, 0.485 * np.mod(u, 1.0) / duty, 0.0)
+    fwd = dirs > 0
+    expect = np.column_stack([
+        np.where(fwd, tri(psi + c * duty), lock(psi + c * duty)),
+        np.where(fwd, tri(psi + c * duty + 0.5), lock(psi + c * duty + 0.5)),
+        np.where(fwd, lock(c * duty - psi), tri(c * duty - psi)),
+        np.where(fwd, lock(duty - psi), tri(duty - psi))])
+    assert fwd.any() and (~fwd).any()
+    np.testing.assert_allclose(sig.I, expect, atol=1e-9)
     # set 2 is at its peak (seated) exactly when the commanded travel is a whole number of teeth
     peaks = np.abs(sig.I[:, 1] - 0.485) < 1e-12
     assert np.allclose(psi[peaks], np.round(psi[peaks]), atol=1e-9)
@@ -116,7 +128,7 @@ def test_partial_last_cycle_and_locking():
     np.testing.assert_allclose(sig.I[-1], full[0], atol=1e-15)
 
 
-def test_sequences_and_reversal_continuity(path_3_6_2):
+def test_sequences(path_3_6_2):
     t, Q = path_3_6_2
     for seq in ("two_pairs", "four_pairs", "four_pairs_backward"):
         sig = dr.signals(dr.DriveParams(limb=1, sequence=seq), t)
@@ -127,10 +139,24 @@ def test_sequences_and_reversal_continuity(path_3_6_2):
         if seq == "four_pairs_backward":
             assert np.all(sig.I[fwd, 2:] == 0) and np.any(sig.I[back, :2] > 0)
         if seq == "four_pairs":
-            # reversing psi reverses the signals: no jump where the direction changes
-            dI = np.abs(np.diff(sig.I, axis=0)).max(axis=0)
-            assert np.all(dI < 0.05 * 0.485)
+            assert np.any(sig.I[fwd, 2:] > 0) and np.any(sig.I[back, :2] > 0)
         assert np.all(sig.I >= 0) and np.all(sig.I <= 0.485 + 1e-15)
+
+
+def test_exponent_2_makes_the_joule_power_triangular():
+    """n = 2: I^2 is the triangle of levels (I_m^2, I_c^2), so Vc/Vm = (I_c/I_m)^2 in eqs 5.1-5.7."""
+    I_m, I_c = 0.40, 0.26          # (I_c/I_m) = 0.65 > 1/2, but 0.4225 <= 1/2 in power
+    with pytest.raises(ValueError, match="1/2"):
+        dr.ideal_duty_phase(I_m, I_c)
+    duty, phase = dr.ideal_duty_phase(I_m, I_c, 2.0)
+    assert duty == pytest.approx(I_m ** 2 / (2 * (I_m ** 2 - I_c ** 2)), rel=1e-12)
+    psi = np.linspace(0, 2, 801)
+    I = dr.currents(psi, I_m, I_c, "two_pairs", 1, exponent=2.0)
+    c = (I_c / I_m) ** 2
+    np.testing.assert_allclose(I[:, 0] ** 2, triangle(psi + c * duty, duty, I_m ** 2), atol=1e-15)
+    np.testing.assert_allclose(I[:, 1] ** 2, triangle(psi + c * duty + 0.5, duty, I_m ** 2),
+                               atol=1e-15)
+    assert I[0, 0] == pytest.approx(I_c) and I[0, 1] == pytest.approx(I_m)
 
 
 def test_bad_input_names_the_argument():

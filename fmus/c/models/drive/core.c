@@ -44,56 +44,82 @@ lf_status dr_duty_phase(double Vm1, double Vc1, double s1, double Vm2, double Vc
     return LF_OK;
 }
 
-lf_status dr_ideal(double I_m, double I_c, double *duty, double *phase_deg, const lf_logger *log)
+lf_status dr_ideal(double I_m, double I_c, double exponent, double *duty, double *phase_deg,
+                   const lf_logger *log)
 {
+    double Lc;
+
     if (!dr_fin(I_m) || I_m <= 0)
         return lf_log(log, LF_ERROR, "Drive: I_m = %g A must be finite and > 0", I_m);
     if (!dr_fin(I_c) || I_c < 0)
         return lf_log(log, LF_ERROR, "Drive: I_c = %g A must be finite and >= 0", I_c);
-    if (I_m < 2 * I_c * (1 - 1e-12))
-        return lf_log(log, LF_ERROR, "Drive: I_m = %g A must be >= 2 I_c = %g A (eqs 5.5-5.7: "
-                      "ideal duty I_m/(2 (I_m - I_c)) <= 1)", I_m, 2 * I_c);
-    /* slope 1: eqs 5.1-5.7 are homogeneous in the slope */
-    return dr_duty_phase(I_m, I_c, 1.0, I_m, I_c, 1.0, duty, NULL, phase_deg, NULL, log);
+    if (!dr_fin(exponent) || exponent < 1)
+        return lf_log(log, LF_ERROR, "Drive: exponent = %g must be finite and >= 1", exponent);
+    Lc = pow(I_c / I_m, exponent);
+    if (Lc > 0.5 * (1 + 1e-12))
+        return lf_log(log, LF_ERROR, "Drive: I_m = %g A, I_c = %g A, exponent %g: the contact level "
+                      "(I_c/I_m)^n = %g must be <= 1/2 (eqs 5.5-5.7: Vm >= 2 Vc, ideal duty "
+                      "Vm/(2 (Vm - Vc)) <= 1)", I_m, I_c, exponent, Lc);
+    /* levels L_m = 1, L_c, slope 1: eqs 5.1-5.7 are homogeneous in the slope */
+    return dr_duty_phase(1.0, Lc, 1.0, 1.0, Lc, 1.0, duty, NULL, phase_deg, NULL, log);
 }
 
 double dr_frequency(double v, double tooth) { return fabs(v) / tooth; }
 
-/* Base triangle: rises 0 -> I_m over [0, D), falls over [D, 1). */
-static double dr_tri(double u, double D, double I_m)
+/* Base triangle: rises 0 -> 1 over [0, D), falls over [D, 1). */
+static double dr_tri(double u, double D)
 {
     u -= floor(u);
-    if (u < D) return I_m * u / D;
-    if (D >= 1) return I_m;
-    return I_m * (1 - u) / (1 - D);
+    if (u < D) return u / D;
+    if (D >= 1) return 1.0;
+    return (1 - u) / (1 - D);
 }
 
-void dr_currents(double psi, double I_m, double I_c, int sequence, int dir, double I[4])
+/* Lock signal: the reversed triangle with its fast edge held at 0 until the seat instant. */
+static double dr_lock(double u, double D)
 {
-    double D = I_m / (2 * (I_m - I_c));
-    double cD = I_c / I_m * D;
-    int fwd_on, rev_on;
+    u -= floor(u);
+    return u <= D ? u / D : 0.0;
+}
+
+void dr_currents(double psi, double I_m, double I_c, double exponent, int sequence, int dir,
+                 double I[4])
+{
+    double Lc = pow(I_c / I_m, exponent);
+    double D = 1.0 / (2.0 * (1.0 - Lc));
+    double cD, L[4];
+    int fwd_on, rev_on, k;
 
     if (D > 1) D = 1;
-    I[0] = dr_tri(psi + cD, D, I_m);
-    I[1] = dr_tri(psi + cD + 0.5, D, I_m);
-    I[2] = dr_tri(cD - psi, D, I_m);
-    I[3] = dr_tri(D - psi, D, I_m);
+    cD = Lc * D;
     if (dir == 0) dir = +1;
+    if (dir > 0) {
+        L[0] = dr_tri(psi + cD, D);
+        L[1] = dr_tri(psi + cD + 0.5, D);
+        L[2] = dr_lock(cD - psi, D);
+        L[3] = dr_lock(D - psi, D);
+    } else {
+        L[0] = dr_lock(psi + cD, D);
+        L[1] = dr_lock(psi + cD + 0.5, D);
+        L[2] = dr_tri(cD - psi, D);
+        L[3] = dr_tri(D - psi, D);
+    }
     switch (sequence) {
     case DR_SEQ_TWO_PAIRS: fwd_on = dir > 0; rev_on = dir < 0; break;
     case DR_SEQ_FOUR_PAIRS: fwd_on = 1; rev_on = 1; break;
     default: fwd_on = 1; rev_on = dir < 0; break;
     }
-    if (!fwd_on) I[0] = I[1] = 0.0;
-    if (!rev_on) I[2] = I[3] = 0.0;
+    if (!fwd_on) L[0] = L[1] = 0.0;
+    if (!rev_on) L[2] = L[3] = 0.0;
+    for (k = 0; k < 4; k++)
+        I[k] = L[k] <= 0 ? 0.0 : (exponent == 1.0 ? I_m * L[k] : I_m * pow(L[k], 1.0 / exponent));
 }
 
 lf_status dr_currents_batch(size_t n, const double *psi, const int *dir, double I_m, double I_c,
-                            int sequence, double *I, const lf_logger *log)
+                            double exponent, int sequence, double *I, const lf_logger *log)
 {
     size_t i;
-    lf_status st = dr_ideal(I_m, I_c, NULL, NULL, log);
+    lf_status st = dr_ideal(I_m, I_c, exponent, NULL, NULL, log);
 
     if (st >= LF_DISCARD) return st;
     if (sequence < 0 || sequence > 2)
@@ -101,7 +127,7 @@ lf_status dr_currents_batch(size_t n, const double *psi, const int *dir, double 
     for (i = 0; i < n; i++) {
         if (!dr_fin(psi[i]))
             return lf_log(log, LF_ERROR, "Drive: psi[%zu] = %g is not finite", i, psi[i]);
-        dr_currents(psi[i], I_m, I_c, sequence, dir ? dir[i] : +1, I + 4 * i);
+        dr_currents(psi[i], I_m, I_c, exponent, sequence, dir ? dir[i] : +1, I + 4 * i);
     }
     return LF_OK;
 }
@@ -133,7 +159,7 @@ lf_status dr_check(const dr_params *p, const lf_logger *log)
     if (p->sequence < 0 || p->sequence > 2)
         return lf_log(log, LF_ERROR, "Drive: sequence = %d must be 0 (two pairs), 1 (four pairs) "
                       "or 2 (four pairs backward)", p->sequence);
-    st = dr_ideal(p->I_m, p->I_c, NULL, NULL, log);
+    st = dr_ideal(p->I_m, p->I_c, p->exponent, NULL, NULL, log);
     if (st >= LF_DISCARD) return st;
     st = mp_geometry(&p->mech, &g, log);
     if (st >= LF_DISCARD) return st;
@@ -199,7 +225,8 @@ lf_status dr_evaluate(const dr_params *p, size_t n, const double *t, double *out
         dir = fabs(v) > 1e-9 * p->tooth ? (v > 0 ? +1 : -1) : 0;
         if (dir != 0) *last_dir = dir;
         psi = (s - s0) / p->tooth;
-        dr_currents(psi, p->I_m, p->I_c, p->sequence, dir != 0 ? dir : *last_dir, o + DR_OUT_I1);
+        dr_currents(psi, p->I_m, p->I_c, p->exponent, p->sequence, dir != 0 ? dir : *last_dir,
+                    o + DR_OUT_I1);
         o[DR_OUT_X_CMD] = s;
         o[DR_OUT_V_CMD] = v;
         o[DR_OUT_X] = Q[0];

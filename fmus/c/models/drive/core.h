@@ -3,13 +3,18 @@
  * ch. 3.6.2): required platform trajectory -> inverse kinematics -> commanded slider position ->
  * the triangular actuation currents of the four actuator sets of one motor.
  *
- * Mapping of the thesis's voltages to currents: the thesis drives each set with a triangular
- * voltage and defines Vm (impactor at the tooth root) and Vc (first contact). The timing of
- * eqs 5.1-5.7 only uses the instants at which a linear ramp crosses those two levels, so it holds
- * unchanged for a linear current ramp: the drive outputs triangular currents with I_m (current at
- * which the set reaches the tooth root under the load) in place of Vm, I_c (current at first
- * contact) in place of Vc and the current slope in place of s. (A set of resistance R driven by a
- * voltage V carries I = V/R; the thesis's signal is the same triangle divided by R.)
+ * Mapping of the thesis's voltages to currents. The thesis drives each set with a triangular
+ * voltage and defines Vm (impactor at the tooth root) and Vc (first contact); its fig 5.5 reads the
+ * V-beam displacement as linear in that voltage. The timing of eqs 5.1-5.7 only uses the instants
+ * at which a linear ramp crosses the two levels, so it holds for any signal level L that is ramped
+ * linearly. Here L is a normalised drive level and the set current is
+ *     I = I_m * L^(1/n),     L in [0, 1],
+ * with I_m the current at which the set reaches the tooth root under the load (Vm) and I_c the
+ * current at first contact (Vc), so L_c = (I_c / I_m)^n takes the place of Vc/Vm.
+ *   n = 1: triangular currents (a constant-resistance set driven by the thesis's voltage triangle).
+ *   n = 2: triangular Joule power I^2 R: the free displacement of a V-beam grows about as I^2, so
+ *          this keeps the displacement (and the slider speed) close to linear in time as fig 5.5
+ *          assumes, and it is what makes L_c <= 1/2 (Vm >= 2 Vc) reachable with current drive.
  *
  * Cycle phase. With f = v / t (the drive frequency, ch. 5.2.2) the number of cycles run is the
  * commanded slider travel over the tooth travel: psi = (x_cmd - x_cmd(0)) / t. Generating the
@@ -19,14 +24,18 @@
  * slider keeps its current). At psi = 0 sets 2 and 4 are seated (I_m) and sets 1 and 3 at first
  * contact (I_c), which is the LinearMotor's default phases with x0 = x_cmd(0).
  *
- * Base triangle R(u), u = psi mod 1: rises 0 -> I_m over the duty D, falls back over 1 - D.
- * Ideal case (eqs 5.1-5.7 with equal sets): D = I_m / (2 (I_m - I_c)), phase 180 deg, c = I_c/I_m:
- *   I_1 = R(psi + c D)          I_2 = R(psi + c D + 1/2)     (forward drivers, fig 5.4)
- *   I_3 = R(c D - psi)          I_4 = R(D - psi)             (reverse drivers, fig 5.3)
- * The reverse sets' signals are the forward ones reversed in time (fig 5.2); running psi backward
- * reverses every signal, so the same four functions give the backward sequence of fig 5.3
- * (3, 4 push, 1, 2 provide the lock motion) and the forward sequence with four pairs of fig 5.4
- * (1, 2 push, 3, 4 lock), and they are continuous through a change of direction.
+ * Base triangle R(u), u = psi mod 1: rises 0 -> 1 over the duty D, falls back over 1 - D.
+ * Ideal case (eqs 5.1-5.7 with equal sets): D = 1 / (2 (1 - L_c)), phase 180 deg:
+ *   L_1 = R(psi + L_c D)        L_2 = R(psi + L_c D + 1/2)   (forward drivers, fig 5.4)
+ *   L_3 = R(L_c D - psi)        L_4 = R(D - psi)             (reverse drivers, fig 5.3)
+ * The reverse sets' signals are the forward ones reversed in time (fig 5.2): running psi backward
+ * gives the backward sequence of fig 5.3, in which sets 1 and 2 provide the lock motion, and in the
+ * forward sequence with four pairs (fig 5.4) sets 3 and 4 lock. A lock set's reversed triangle has
+ * its fast edge (the rise to I_m) just before the slider reaches that set's seated position; with
+ * right-triangular teeth an impactor coming down then lands on the tip end of the flank and
+ * pushes against the motion. So a lock set is held at 0 A over that fast edge and steps to I_m when
+ * the slider reaches its seat (the edge collapsed onto the seat instant; the actuator's thermal lag
+ * makes the step a ramp of a few ms), then follows the slow side of the reversed triangle.
  */
 #ifndef DR_CORE_H
 #define DR_CORE_H
@@ -58,6 +67,7 @@ typedef struct dr_params {
     int limb;                           /* 1 .. 3 */
     double tooth;                       /* tooth travel t (m) */
     double I_m, I_c;                    /* current at the tooth root / at first contact (A) */
+    double exponent;                    /* signal law n: I = I_m L^(1/n), n >= 1 */
     int sequence;                       /* DR_SEQ_* */
 } dr_params;
 
@@ -81,19 +91,22 @@ lf_status dr_duty_phase(double Vm1, double Vc1, double s1, double Vm2, double Vc
                         double *duty1, double *duty2, double *phase2_deg, double *period,
                         const lf_logger *log);
 
-/* The ideal case (equal sets): duty = I_m / (2 (I_m - I_c)), phase 180 deg; needs I_m >= 2 I_c. */
-lf_status dr_ideal(double I_m, double I_c, double *duty, double *phase_deg, const lf_logger *log);
+/* The ideal case (equal sets) with levels L_m = 1, L_c = (I_c/I_m)^n: duty = L_m / (2 (L_m - L_c)),
+ * phase 180 deg; needs L_m >= 2 L_c (for n = 1: I_m >= 2 I_c). */
+lf_status dr_ideal(double I_m, double I_c, double exponent, double *duty, double *phase_deg,
+                   const lf_logger *log);
 
 /* Drive frequency f = |v| / t (ch. 5.2.2). */
 double dr_frequency(double v, double tooth);
 
 /* The four set currents at cycle phase psi (see the header comment); dir is the direction of the
- * motion (+1 / -1; 0 is treated as +1) for the sequence choice. */
-void dr_currents(double psi, double I_m, double I_c, int sequence, int dir, double I[4]);
+ * motion (+1 / -1; 0 is treated as +1): it chooses drivers and lock sets. Levels unchecked. */
+void dr_currents(double psi, double I_m, double I_c, double exponent, int sequence, int dir,
+                 double I[4]);
 
 /* dr_currents over n phases: I is n x 4; dir may be NULL (all +1). */
 lf_status dr_currents_batch(size_t n, const double *psi, const int *dir, double I_m, double I_c,
-                            int sequence, double *I, const lf_logger *log);
+                            double exponent, int sequence, double *I, const lf_logger *log);
 
 /* Validate parameters (LF_ERROR naming the parameter). */
 lf_status dr_check(const dr_params *p, const lf_logger *log);

@@ -71,6 +71,7 @@ static void dr_read_params(const struct lf_vars *v, dr_params *p)
     p->tooth = v->tooth;
     p->I_m = v->I_m;
     p->I_c = v->I_c;
+    p->exponent = v->exponent;
     p->sequence = v->sequence;
 }
 
@@ -109,7 +110,7 @@ lf_status lf_model_create(void **state, struct lf_vars *v, const lf_logger *log)
     if (!m) return lf_log(log, LF_ERROR, "Drive: out of memory");
     dr_read_params(v, &m->p);
     st = dr_check(&m->p, log);
-    if (st < LF_DISCARD) st = lf_worst(st, dr_ideal(m->p.I_m, m->p.I_c, &m->duty, &m->phase, log));
+    if (st < LF_DISCARD) st = lf_worst(st, dr_ideal(m->p.I_m, m->p.I_c, m->p.exponent, &m->duty, &m->phase, log));
     if (st >= LF_DISCARD) {
         free(m);
         return LF_ERROR;

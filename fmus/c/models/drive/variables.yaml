@@ -54,7 +54,8 @@ variables:
   - {name: limb, type: Integer, causality: parameter, variability: fixed, start: 1, description: "limb (1 .. 3) whose motor this drive feeds"}
   - {name: tooth, type: Real, causality: parameter, variability: fixed, start: 2.0e-5, unit: m, description: "tooth travel of the motor (slider advance per drive cycle)"}
   - {name: I_m, type: Real, causality: parameter, variability: fixed, start: 0.485, unit: A, description: "current at which a set reaches the tooth root under the load (the thesis's Vm; set it from the ThermalActuator)"}
-  - {name: I_c, type: Real, causality: parameter, variability: fixed, start: 0.2, unit: A, description: "current at which a set first contacts the slider (the thesis's Vc); needs I_m >= 2 I_c"}
+  - {name: I_c, type: Real, causality: parameter, variability: fixed, start: 0.2, unit: A, description: "current at which a set first contacts the slider (the thesis's Vc); needs (I_c/I_m)^exponent <= 1/2"}
+  - {name: exponent, type: Real, causality: parameter, variability: fixed, start: 1.0, description: "signal law n: I = I_m L^(1/n) with L the triangular drive level (1: triangular currents; 2: triangular Joule power, displacement ~ linear in time for a V-beam)"}
   - {name: sequence, type: Integer, causality: parameter, variability: fixed, start: 2, description: "0 two pairs per direction, 1 four pairs both ways (figs 5.3-5.4), 2 four pairs backward only (ch. 5.2.1)"}
   - {name: I_1, type: Real, causality: output, variability: continuous, unit: A, description: "actuation current of set 1 (forward teeth)"}
   - {name: I_2, type: Real, causality: output, variability: continuous, unit: A, description: "actuation current of set 2 (forward teeth)"}
@@ -68,5 +69,5 @@ variables:
   - {name: direction, type: Integer, causality: output, variability: discrete, description: "+1 forward, -1 backward, 0 holding (locking sequence)"}
   - {name: f_drive, type: Real, causality: output, variability: continuous, unit: Hz, description: "drive frequency |v_cmd| / tooth"}
   - {name: psi, type: Real, causality: output, variability: continuous, description: "drive cycles run since t = 0 (commanded travel / tooth)"}
-  - {name: duty, type: Real, causality: output, variability: discrete, description: "duty cycle I_m/(2 (I_m - I_c)) (eqs 5.1-5.7 ideal case)"}
+  - {name: duty, type: Real, causality: output, variability: discrete, description: "duty cycle Vm/(2 (Vm - Vc)) with Vc/Vm = (I_c/I_m)^exponent (eqs 5.1-5.7 ideal case)"}
   - {name: phase, type: Real, causality: output, variability: discrete, description: "phase in degrees of signal 2 against signal 1 (eq 5.7; 180 deg ideal)"}

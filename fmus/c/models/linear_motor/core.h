@@ -91,7 +91,8 @@ enum {
     LM_OUT_ENGAGED1 = LM_OUT_F1 + LM_NSETS, /* 1 when set k's tip is below the tip line */
     LM_OUT_F_AVAIL = LM_OUT_ENGAGED1 + LM_NSETS, /* driving force available against the load, N */
     LM_OUT_STALL,       /* 1 when the slider did not move although sets pushing against the load
-                         * press short of their root without delivering it (F_avail < |F_load|) */
+                         * press short of their root without delivering it (F_avail < |F_load|)
+                         * and no set of that direction sits in its root (a hand-over wait) */
     LM_NOUT
 };
 
