@@ -127,3 +127,27 @@ def test_a_motor_wires_its_16_anchors_onto_6_pads(written):
     per_net = sorted(anchors.interacting(kdb.Region(p)).count() for p in nets)
     assert per_net == [2, 2, 2, 2, 4, 4]          # 4 drive signals, 2 returns: 16 anchors, 6 pads
     assert len(nets) == 6                         # one bond pad on each net
+
+
+def test_slider_is_free_of_the_actuators(written):
+    """The slider body (with its support beams) must not fuse with an actuator or its anchors."""
+    import klayout.db as kdb
+    _, out, manifest = written
+    layout = kdb.Layout()
+    layout.read(str(out / manifest["combined"]["file"]))
+    motor = next(c for c in layout.each_cell() if c.name.startswith("MOTOR_"))
+    slider = next(c for c in layout.each_cell() if c.name.startswith("SLIDER_"))
+    l1, l2 = layout.find_layer(1, 0), layout.find_layer(2, 0)
+    body = kdb.Region(slider.begin_shapes_rec(l2))
+    whole = kdb.Region(motor.begin_shapes_rec(l2)).merged()
+    moving = whole.interacting(body)
+    assert moving.count() == 1
+    it = motor.begin_shapes_rec(l2)
+    it.unselect_all_cells()
+    it.select_cells("ACT_*")
+    actuators = kdb.Region(it)
+    assert moving.interacting(actuators).is_empty()
+    it1 = motor.begin_shapes_rec(l1)
+    it1.unselect_all_cells()
+    it1.select_cells("ACT_*")
+    assert moving.interacting(kdb.Region(it1)).is_empty()
