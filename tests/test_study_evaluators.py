@@ -3,6 +3,7 @@ verification run (`ligafab verify`) on a couple of study samples."""
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import pytest
@@ -27,8 +28,10 @@ def test_cheap_thesis_beam_on_the_four_layer_stack_burns_out():
 def test_cheap_thesis_beam_as_sized_passes_with_the_published_temperature():
     """Metrology 40 um (L2) over a 2 um sacrificial layer (L1) is the ch. 4.3 beam: peak 589.7 K
     at 0.485 A (NOTES.md; the conservative form runs about a kelvin cooler), under 600 K."""
-    design = apply_overrides(load_design(THESIS), {"metrology.thickness.L2": 40e-6,
-                                                   "metrology.thickness.L1": 2e-6})
+    design = apply_overrides(load_design(THESIS), {
+        "metrology.thickness.L2": 40e-6, "metrology.thickness.L1": 2e-6, "metrology.width_bias": 0.0,
+        "actuator.beam_width": 10e-6, "actuator.beam_length": 3300e-6, "actuator.beta": math.radians(3),
+        "actuator.n_pairs": 1, "actuator.drive_current": 0.485})
     out = cheap_evaluator(design)
     T = 600 * (1 - out["margins"]["beam_temperature"])
     assert 587.0 < T < 591.0

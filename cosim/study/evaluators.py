@@ -86,11 +86,18 @@ def verify_evaluator(design_file) -> dict:
 
     The report folder is temporary: a study keeps verdicts and margins, and the worst samples'
     design files are written so that `ligafab verify` reproduces any of them in full."""
+    import inspect
     import tempfile
     from pathlib import Path
+    run = _verification_function()
+    kw = {"progress": False, "log": lambda *a, **k: None}
+    # plots and HTML are thrown away here: skip them where the verification run allows it
+    for name in ("outputs", "write_outputs", "report", "plots"):
+        if name in inspect.signature(run).parameters:
+            kw[name] = False
+            break
     with tempfile.TemporaryDirectory(prefix="ligafab-verify-") as tmp:
-        report = _verification_function()(design_file, out_dir=Path(tmp) / "report", progress=False,
-                                          log=lambda *a, **k: None)
+        report = run(design_file, out_dir=Path(tmp) / "report", **kw)
     return margins_from_report(report)
 
 
