@@ -358,6 +358,7 @@ def alignment_mark(lower: str, upper: str, d: P.DieParams) -> Cell:
     c.rect(lower, -o, -o + r - 1.0, -o + r, o - r + 1.0)
     c.rect(lower, o - r, -o + r - 1.0, o, o - r + 1.0)
     c.rect(upper, -i, -i, i, i)
+    c.texts.append(Text(upper, f"{lower}-{upper}", d.mark_label, (-o, -o - 1.4 * d.mark_label)))
     return c
 
 
@@ -378,7 +379,7 @@ def mark_positions(d: P.DieParams) -> list:
     y = fi - 200.0 - d.mark_size
     out = []
     for k, pair in enumerate((("L1", "L2"), ("L2", "L3"), ("L3", "L4"))):
-        x = fi - 200.0 - d.mark_size / 2 - k * 2 * d.mark_size
+        x = fi - 200.0 - 3 * d.mark_size - k * 4 * d.mark_size   # room for the labels
         out.append((pair, (x, y)))
         out.append((pair, (-x, y)))
     return out
@@ -436,7 +437,9 @@ def check_fit(dev: P.DeviceParams, arm_cell: Cell, space: float) -> None:
     need = 0.0
     boxes = [label_box(dev.die)] if dev.die.label else []
     h = dev.die.mark_size / 2
-    boxes += [(x - h, y - h, x + h, y + h) for _, (x, y) in mark_positions(dev.die)]
+    tl = 1.4 * dev.die.mark_label                        # the mark's text below it (5 glyphs)
+    boxes += [(x - h, y - h - tl, x - h + 5 * 0.6 * dev.die.mark_label, y + h)
+              for _, (x, y) in mark_positions(dev.die)]
     polys = [p for layer in ("L1", "L2", "L3", "L4") for p in arm_cell.flat(layer)]
     for phi in dev.phi:
         cs, sn = math.cos(phi), math.sin(phi)

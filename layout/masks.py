@@ -65,6 +65,11 @@ def lyp_text(dev) -> str:
                  "  <animation>0</animation>",
                  f"  <name>{m.name} {m.purpose[:60]} ({m.tone})</name>",
                  f"  <source>{m.gds_layer}/{m.gds_datatype}@1</source>", " </properties>"]
+    rows += [" <properties>", "  <frame-color>#808080</frame-color>",
+             "  <fill-color>#808080</fill-color>", "  <dither-pattern>I0</dither-pattern>",
+             "  <valid>true</valid>", "  <visible>true</visible>",
+             "  <name>DOC documentation only, not a mask (waiver zones)</name>",
+             f"  <source>{DOC_LAYER[0]}/{DOC_LAYER[1]}@1</source>", " </properties>"]
     rows.append("</layer-properties>")
     return "\n".join(rows) + "\n"
 

@@ -78,6 +78,7 @@ class Style:
     mark_ring: float = 20.0
     mark_inner: float = 100.0
     label_size: float = 400.0
+    mark_label: float = 180.0      # layer-pair text under each alignment mark (font stroke = size/16)
     grid: float = 0.001            # vertex grid checked by DRC (um)
 
 
@@ -257,6 +258,7 @@ class DieParams:
     mark_ring: float
     mark_inner: float
     label_size: float
+    mark_label: float = 180.0
 
     def key(self) -> str:
         return _key(self, "DIE")
@@ -477,7 +479,7 @@ def cell_params_from_design(design, style: Style | None = None) -> DeviceParams:
               f">= platform size / 2 = {plat.size / UM / 2:g} um")
     die = design.die
     dp = DieParams(die.size / UM, die.dicing_lane / UM, die.label or "", st.frame_width,
-                   st.mark_size, st.mark_ring, st.mark_inner, st.label_size)
+                   st.mark_size, st.mark_ring, st.mark_inner, st.label_size, st.mark_label)
     dev = DeviceParams(design.name, layers, dp, PlatformParams(plat.size / UM, plat.needle / UM),
                        limb, motor, tuple(mech.phi), st,
                        (("die.size", die.file, die.line_of("size")),
