@@ -43,30 +43,33 @@ def main(argv=None) -> int:
     stage = verify.Stage(design=recipes.load_design(path), design_path=path)
     with tempfile.TemporaryDirectory(prefix="ligafab-bench-") as tmp:
         prep = verify.prepare(stage, Path(tmp), step=args.step)
-        record = None
-
-        def ours():
-            nonlocal record
-            with Master(prep.ssp_path, init_sweeps=0) as m:
-                res = m.run()
-            record = res.names
-            return res
-
-        res = ours()
-        reals = [n for n in res.names if n in _real_outputs(prep)]
-        t_ours = _best(ours, args.repeat)
-        t_ecos = _best(lambda: run_ecos(prep.ssp_path, reals), args.repeat)
-        t_ecos_bare = _best(lambda: _ecos_bare(prep.ssp_path, prep.step, prep.stop), args.repeat)
-        steps = res.steps
+        cold = verify.cold_start_variant(prep, Path(tmp) / "cold.ssp")
+        reals = sorted(_real_outputs(prep))
         n_comp = len(prep.system.components)
-        print(f"system: {n_comp} FMUs, {len(prep.system.connections)} connections, "
-              f"{steps} steps of {prep.step:g} s, {len(reals)} recorded signals")
-        print(f"ligafab master (FMPy, Gauss-Seidel): {t_ours:.3f} s "
-              f"({t_ours / steps * 1e6:.1f} us per coupled step)")
-        print(f"Ecos (same SSP, CSV of the same signals): {t_ecos:.3f} s")
-        print(f"Ecos (same SSP, no recording): {t_ecos_bare:.3f} s")
-        print(f"ratio ligafab / Ecos: {t_ours / t_ecos:.3f} (target <= 1.0); "
-              f"against Ecos without recording: {t_ours / t_ecos_bare:.3f}")
+        print(f"system: {n_comp} FMUs, {len(prep.system.connections)} connections, step {prep.step:g} s, "
+              f"{len(reals)} recorded signals (every Real output)")
+        for label, ssp, note in (
+                ("default system.ssp, whole trajectory", prep.ssp_path,
+                 "ligafab runs its thermal warm-up first; Ecos cannot, so its sliders slip at t = 0 and "
+                 "its run is not physical, but it makes the same FMU calls per step"),
+                ("cold-start variant, first segment", cold, "identical physics in both importers")):
+            steps = None
+
+            def ours():
+                nonlocal steps
+                with Master(ssp) as m:
+                    steps = m.run().steps
+
+            t_ours = _best(ours, args.repeat)
+            t_ecos = _best(lambda: run_ecos(ssp, reals, exact=False), args.repeat)
+            t_bare = _best(lambda: _ecos_bare(ssp, prep.step), args.repeat)
+            print(f"\n{label} ({steps} steps; {note})")
+            print(f"  ligafab master (FMPy, Gauss-Seidel, all outputs in memory): {t_ours:.3f} s "
+                  f"({t_ours / steps * 1e6:.1f} us per coupled step)")
+            print(f"  Ecos, CSV writer on the same signals: {t_ecos:.3f} s")
+            print(f"  Ecos, no recording:                   {t_bare:.3f} s")
+            print(f"  ratio ligafab / Ecos: {t_ours / t_ecos:.3f} (target <= 1.0); "
+                  f"against Ecos without recording: {t_ours / t_bare:.3f}")
     return 0
 
 
@@ -81,14 +84,16 @@ def _real_outputs(prep) -> set:
     return out
 
 
-def _ecos_bare(ssp, step, stop):
+def _ecos_bare(ssp, step):
     from ecospy import EcosLib, EcosSimulation
-    from ligafab.cosim.ssp import PARAMETER_SET
+    from ligafab.cosim.ssp import PARAMETER_SET, read_ssp
+    system, archive = read_ssp(ssp)
+    archive.close()
     EcosLib.set_log_level("err")
     sim = EcosSimulation(step, ssp_path=str(ssp))
     try:
         sim.init(0.0, PARAMETER_SET)
-        sim.step(int(round(stop / step)))
+        sim.step(int(round(system.stop_time / step)))
         sim.terminate()
     finally:
         sim.free()

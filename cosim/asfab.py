@@ -38,7 +38,6 @@ from typing import Any, Iterable, Mapping
 from ligafab.errors import LigafabError
 
 T_AMBIENT = 298.0  # K: T_inf of the 4.3 design example (NOTES.md section 1)
-PHASE_EPS = 1e-9   # m: start position inside the seated tooth, not on its wrap boundary
 
 MODELS = ("ThermalActuator", "LinearMotor", "Manipulator", "Drive")
 
@@ -280,14 +279,10 @@ def as_fabricated(design: Any, plan: Any = None, geometry: Mapping | None = None
     out.set(LM, "mu", float(get(design, "motor.friction")), "1", "design", "tooth friction (eq 3.25)")
     out.set(LM, "gap", float(get(design, "motor.engagement_gap")), "m", "design",
             "impactor-to-tooth clearance at rest")
-    # sets 1 and 3 seated half a tooth from sets 2 and 4 (figs 5.3-5.4). Sets 2 and 4 are seated
-    # at the start (the drive's psi = 0): their phases are moved by 1 nm so that x0 lies inside the
-    # seated tooth (forward set 2: +1 nm, reverse set 4 counts the other way: t - 1 nm), not on
-    # the boundary where the motor's tooth index wraps (the motor's results depend on which side
-    # of such a tie the start lands; set 1 also gets the 1 nm so its tie is not hit mid-stroke).
-    for k, phase, how in ((1, 0.5 * travel + PHASE_EPS, "0.5 tooth + 1 nm"), (2, PHASE_EPS, "0 + 1 nm"),
-                          (3, 0.5 * travel, "0.5 tooth"), (4, travel - PHASE_EPS, "1 tooth - 1 nm")):
-        out.set(LM, f"phase_{k}", phase, "m", f"derived: {how} (figs 5.3-5.4)")
+    # sets 1 and 3 seated half a tooth from sets 2 and 4 (figs 5.3-5.4; the drive's psi = 0 has
+    # sets 2 and 4 seated)
+    for k, ph in ((1, 0.5), (2, 0.0), (3, 0.5), (4, 0.0)):
+        out.set(LM, f"phase_{k}", ph * travel, "m", f"derived: {ph:g} tooth (figs 5.3-5.4)")
     out.set(LM, "mass", float(get(design, "mechanism.m_s")), "kg", "design", "slider mass m_s")
     # elastic stiffness of one side's V-beams, eq 3.14 linearised: n 64 E I K_Theta / (gamma L^3)
     # with the in-plane second moment I = h w^3 / 12 of the as-fabricated beam

@@ -37,8 +37,12 @@ def ecos_version() -> str:
 
 
 def run_ecos(ssp: str | Path, record: Iterable[str], step_size: float | None = None,
-             stop_time: float | None = None, decimation: int = 1) -> Result:
-    """Simulate the SSP in Ecos; `record` lists "component.variable" names (Real outputs)."""
+             stop_time: float | None = None, decimation: int = 1, exact: bool = True) -> Result:
+    """Simulate the SSP in Ecos; `record` lists "component.variable" names (Real outputs).
+
+    exact=True reads every recorded value at full precision after each step (Python loop; for
+    comparisons); exact=False uses Ecos's own CSV writer, which prints fixed-point numbers with
+    six decimals (1e-6 in SI units: fine for timing, not for micrometres)."""
     _, EcosSimulation, EcosLib = _ecos()
     system, archive = read_ssp(ssp)
     archive.close()
@@ -50,6 +54,30 @@ def run_ecos(ssp: str | Path, record: Iterable[str], step_size: float | None = N
     record = list(record)
     EcosLib.set_log_level("err")
     wall0 = _time.perf_counter()
+    if exact:
+        ids = [n.replace(".", "::", 1) for n in record]
+        sim = EcosSimulation(h, ssp_path=str(Path(ssp).resolve()))
+        try:
+            if not sim.init(system.start_time, PARAMETER_SET):
+                raise LigafabError(f"Ecos could not initialize {ssp}: {EcosLib.get_last_error()}")
+            get = sim.get_real
+            dec = max(1, int(decimation))
+            rows_ = [[get(i) for i in ids]]
+            times = [system.start_time]
+            for k in range(1, n_steps + 1):
+                sim.step(1)
+                if k % dec == 0:
+                    rows_.append([get(i) for i in ids])
+                    times.append(system.start_time + k * h)
+            t_final = sim.get_time()
+            sim.terminate()
+        finally:
+            sim.free()
+        res = Result(np.array(times), record, np.array(rows_), [], _time.perf_counter() - wall0,
+                     n_steps, "ecos (jacobi)", h)
+        res.t_final = t_final
+        res.final = dict(zip(record, rows_[-1]))
+        return res
     with tempfile.TemporaryDirectory(prefix="ligafab-ecos-") as tmp:
         out = Path(tmp) / "ecos.csv"
         sim = EcosSimulation(h, ssp_path=str(Path(ssp).resolve()))

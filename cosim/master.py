@@ -138,7 +138,7 @@ class Master:
                  algorithm: str = "gauss-seidel", record: Iterable[str] | None = None,
                  decimation: int = 1, parameters: dict[str, dict[str, Any]] | None = None,
                  expected: dict[str, dict[str, str]] | None = None, init_sweeps: int = 0,
-                 warm_up: bool = True):
+                 warm_up: bool = True, discrete: Iterable[str] | None = None):
         if algorithm not in ("gauss-seidel", "jacobi"):
             raise LigafabError(f"unknown co-simulation algorithm {algorithm!r} (allowed: gauss-seidel, jacobi)")
         self.ssp_path = Path(ssp)
@@ -152,6 +152,8 @@ class Master:
         self.overrides = parameters or {}
         self.expected = expected or {}
         self.init_sweeps = max(0, int(init_sweeps))
+        # Integer/Boolean outputs to put on the bus ("comp.var"); None: all of them
+        self.discrete = None if discrete is None else set(discrete)
         self.warm_up = float(self.system.warm_up) if warm_up else 0.0
         self.warm = set(self.system.warm_components) if self.warm_up > 0 else set()
         unknown = self.warm - {c.name for c in self.system.components}
@@ -255,6 +257,14 @@ class Master:
             params.update(self.overrides.get(inst.name, {}))
             self._apply_parameters(inst, params)
 
+        connected = {(c.start_element, c.start_connector) for c in self.system.connections}
+        wanted = set(self.record or ())
+        if self.discrete is not None:
+            for inst in self.instances:
+                inst.other_outputs = [v for v in inst.other_outputs
+                                      if f"{inst.name}.{v.name}" in self.discrete
+                                      or f"{inst.name}.{v.name}" in wanted
+                                      or (inst.name, v.name) in connected]
         # ---- bus layout: every Real output of every component, in component order
         bus_index: dict[tuple[str, str], int] = {}
         names: list[str] = []
@@ -376,12 +386,8 @@ class Master:
                     vr_arr = (ctypes.c_uint * len(group))(*[v.valueReference for v in group])
                     keep += [box, vr_arr]
                     g.append((fget, (comp, vr_arr, ctypes.c_size_t(len(group)), box), True))
-                    pos = [bus_index[(inst.name, v.name)] for v in group]
-
-                    def copy_out(box=box, pos=pos):
-                        for k, j in enumerate(pos):
-                            bus[j] = box[k]
-                    g.append((copy_out, (), False))
+                    pos = np.array([bus_index[(inst.name, v.name)] for v in group], dtype=np.intp)
+                    g.append((np.put, (bus_np, pos, np.ctypeslib.as_array(box)), False))
             gets[inst.name] = g
 
         order = [inst.name for inst in self.instances]
@@ -532,9 +538,9 @@ class Master:
 def simulate(ssp: str | Path, step_size: float | None = None, stop_time: float | None = None,
              algorithm: str = "gauss-seidel", record: Iterable[str] | None = None,
              decimation: int = 1, progress: bool = False, parameters=None, expected=None,
-             init_sweeps: int = 0, warm_up: bool = True) -> Result:
+             init_sweeps: int = 0, warm_up: bool = True, discrete=None) -> Result:
     """Load, run and close: the one-call form of `Master`."""
     with Master(ssp, step_size=step_size, algorithm=algorithm, record=record,
                 decimation=decimation, parameters=parameters, expected=expected,
-                init_sweeps=init_sweeps, warm_up=warm_up) as m:
+                init_sweeps=init_sweeps, warm_up=warm_up, discrete=discrete) as m:
         return m.run(stop_time=stop_time, progress=progress)

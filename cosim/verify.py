@@ -38,12 +38,12 @@ from .system import (LIMBS, MODEL_FILES, SETS, build_system, drive_name, expecte
                      ta_name)
 
 REPORT_FORMAT = "ligafab.verify/1"
-DEFAULT_STEP = 1e-3          # s, communication step of the verification run
+DEFAULT_STEP = 5e-4          # s, communication step (halving it moves every figure < 1 %)
 WARM_UP = 0.25              # s the thermal actuators run before t0 (steady at the t0 currents)
 SETTLE_TIME = 0.3            # s simulated after the last waypoint so the last cycle completes
 WORKSPACE_SAMPLES = 200_000
 WORKSPACE_SEED = 20261213
-IC_CAP = 0.4975              # I_c = at most 0.995 I_m / 2 (the drive's ideal case needs I_m >= 2 I_c)
+IC_CAP = 0.4975              # (I_c / I_m)^2 at most 0.995 / 2 (the drive's ideal case needs <= 1/2)
 SIDES_PER_SET = 2            # a set = two inversely symmetric actuators, one ThermalActuator each side
 MODELS = ("Drive", "ThermalActuator", "LinearMotor", "Manipulator")
 
@@ -138,7 +138,7 @@ def _masks(stage: Stage, workdir: Path) -> None:
     from ligafab.process.manifest import load_manifest
 
     out = workdir / "masks"
-    manifest = masks_mod.write_mask_set(stage.design, out, run_drc=False)
+    manifest = _cached_masks(stage.design, out, masks_mod)
     stage.manifest = load_manifest(out / "manifest.json")
     previews = manifest.get("previews", {})
     if previews.get("png") and (out / previews["png"]).exists():
@@ -163,6 +163,28 @@ def _masks(stage: Stage, workdir: Path) -> None:
     geo = measure(combined)
     stage.geometry = {k: float(v) for k, v in dict(geo).items() if isinstance(v, (int, float))}
     stage.masks_note = "masks written and read back"
+
+
+def _layout_digest(design) -> str:
+    import ligafab.layout as layout_pkg
+    h = hashlib.sha256()
+    for p in sorted(Path(layout_pkg.__file__).resolve().parent.glob("*.py")):
+        h.update(p.name.encode())
+        h.update(p.read_bytes())
+    h.update(Path(design.source_path).read_bytes())
+    h.update(Path(design.process.source_path).read_bytes())
+    h.update(__version__.encode())
+    return h.hexdigest()
+
+
+def _cached_masks(design, out: Path, masks_mod) -> dict:
+    """The mask set of the design (written once per design, process and layout code)."""
+    from ligafab.fmus.build import cache_root
+    cached = cache_root() / "verify-masks" / _layout_digest(design)[:24]
+    if not (cached / "manifest.json").exists():
+        masks_mod.write_mask_set(design, cached, run_drc=False)
+    shutil.copytree(cached, out)
+    return json.loads((out / "manifest.json").read_text(encoding="utf-8"))
 
 
 def _plan(stage: Stage) -> None:
@@ -539,6 +561,25 @@ def prepare(stage: Stage, work: Path, step: float | None = None,
     return Prepared(stage, ssp_path, ports, fmu_paths, mech, limits, static, h, stop, stop_path, system)
 
 
+def cold_start_variant(prep: Prepared, path: Path, stop: float | None = None) -> Path:
+    """The same system for importers without ligafab's warm-up (Ecos): each slider rests on a
+    rear stop at its start position while the cold actuators heat up, and the run covers the
+    first segment only, which must move every slider forward (away from that stop)."""
+    import copy
+
+    from .ssp import write_ssp
+
+    design = prep.stage.design
+    system = copy.deepcopy(prep.system)
+    system.warm_up, system.warm_components = 0.0, []
+    system.stop_time = float(stop if stop is not None else design.trajectory.durations[0])
+    for i in LIMBS:
+        comp = system.component(lm_name(i))
+        comp.parameters["x_min"] = comp.parameters["x0"]
+    write_ssp(path, system, {MODEL_FILES[m]: prep.fmu_paths[m] for m in MODELS})
+    return path
+
+
 def _run_in(stage: Stage, work: Path, step, progress, fmu_overrides, ecos, log, t_start) -> dict:
     from . import report as R
     from .master import Master
@@ -554,8 +595,10 @@ def _run_in(stage: Stage, work: Path, step, progress, fmu_overrides, ecos, log, 
     tic = time.perf_counter()
     from .master import SimulationError
     stopped = None
+    discrete = [f"{lm_name(i)}.{ports.lm_stall}" for i in LIMBS if ports.lm_stall]
+    discrete += ["Manipulator.within_limits", "Manipulator.singular"]
     with Master(ssp_path, algorithm="gauss-seidel", expected=expected_variables(ports),
-                init_sweeps=2) as master:
+                init_sweeps=2, discrete=discrete) as master:
         try:
             res = master.run(progress=progress, description=f"verify {design.name}")
         except SimulationError as exc:
@@ -655,7 +698,8 @@ def provenance(stage: Stage, fmu_paths: dict, ssp_path: Path, work: Path) -> dic
         pass
     return {"sha256": sha, "tools": tools, "parameters": stage.af.table(),
             "masks": stage.masks_note or "masks written and read back",
-            "plan_open_areas": getattr(stage.plan, "open_area_source", None)}
+            "plan_open_areas": ("mask manifest masks/manifest.json" if stage.manifest is not None
+                                else getattr(stage.plan, "open_area_source", None))}
 
 
 # --------------------------------------------------------------- motor and drive parameters
@@ -688,22 +732,23 @@ def motor_parameters(design, af, mech, limits, P_start, static: dict) -> dict[st
 def drive_params(design, af, static: dict) -> None:
     """Drive parameters that come from the actuator analysis.
 
-    I_c is the current at which a set first touches the slider. With sets 1/3 half a tooth from
-    the seated sets 2/4 (figs 5.3-5.4) that first contact is on the flank, half a tooth deep:
-    free displacement = engagement gap + tooth / (2 tan theta). The drive's triangular signals
-    (ideal case of eqs 5.1-5.7) need I_m >= 2 I_c, so I_c is capped just below I_m / 2.
-    The four-pair sequences (figs 5.3-5.4) are used: the reverse sets lock against the front
-    loading of the mechanism."""
+    The drive runs the triangular Joule-power law (exponent 2): a V-beam's free displacement
+    grows about as I^2, so the yoke then moves about linearly in time. I_c is the current at
+    which a set first touches the slider: with sets 1/3 half a tooth from the seated sets 2/4
+    (figs 5.3-5.4) that contact is on the flank, half a tooth deep, so the free displacement is
+    engagement gap + tooth / (2 tan theta). I_m is the design's drive current (the static check
+    says whether it reaches the tooth root under the load). The ideal case of eqs 5.1-5.7 needs
+    (I_c / I_m)^2 <= 1/2; I_c is capped just below that."""
     I_m = float(design.actuator.drive_current)
     I_flank = static.get("flank_contact_current")
-    cap = IC_CAP * I_m
+    cap = math.sqrt(IC_CAP) * I_m
     if I_flank is None or I_flank > cap:
-        src = ("derived: capped at 0.995 I_m / 2 (eqs 5.5-5.7 need I_m >= 2 I_c); flank contact needs "
-               + (f"{I_flank:.3g} A" if I_flank else "more than I_m"))
+        src = ("derived: capped at I_m sqrt(0.4975) (eqs 5.5-5.7 need (I_c/I_m)^2 <= 1/2); flank contact "
+               "needs " + (f"{I_flank:.3g} A" if I_flank else "more than I_m"))
         I_c = cap
     else:
         src = "derived: steady d_free(I_c) = engagement gap + tooth / (2 tan theta)"
         I_c = I_flank
     af.set("Drive", "I_c", float(I_c), "A", src, "current at first contact (the thesis's Vc)")
-    af.set("Drive", "sequence", 1, "1", "verify: four pairs both ways (figs 5.3-5.4)",
-           "reverse sets lock against the mechanism's load")
+    af.set("Drive", "exponent", 2.0, "1", "verify: triangular Joule power (d_free ~ I^2)",
+           "signal law I = I_m L^(1/2)")

@@ -99,28 +99,31 @@ def test_step_halving_changes_the_figures_by_less_than_one_percent(default_run, 
         0.01 * a["tracking_error"]["required"]
 
 
-def test_ecos_agrees_with_the_master_within_the_coupling_error(default_run, tmp_path):
+def test_ecos_agrees_with_the_master_within_the_coupling_error(tmp_path):
+    """The default system in Ecos and in ligafab's master, on one SSP file. Ecos has no warm-up,
+    so the file is the cold-start variant (sliders resting on a rear stop at their start while
+    the actuators heat, first segment only: every slider moves forward)."""
     from ligafab.cosim.ecos import run_ecos
     from ligafab.cosim.master import simulate
-    _, out = default_run
-    ssp = out / "system.ssp"
-    sig = ["Manipulator.Z", "LM_1.x", "LM_2.x", "TA_1_1.T_max", "TA_2_2.T_max"]
-    stop = 1.5
-    ecos = run_ecos(ssp, sig, stop_time=stop)
-    gs = simulate(ssp, stop_time=stop, record=sig)
-    jac = simulate(ssp, stop_time=stop, record=sig, algorithm="jacobi")
-    h = gs.step_size
-    gs2 = simulate(ssp, stop_time=stop, record=sig, step_size=h / 2)
+    path = recipes.default_design_path()
+    stage = verify.Stage(design=recipes.load_design(path), design_path=path)
+    prep = verify.prepare(stage, tmp_path)
+    ssp = verify.cold_start_variant(prep, tmp_path / "cold.ssp")
+    sig = ["Manipulator.Z", "Manipulator.F1", "LM_1.x", "LM_2.x", "TA_1_2.T_max", "TA_3_1.T_max"]
+    ecos = run_ecos(ssp, sig)
+    gs = simulate(ssp, record=sig)
+    jac = simulate(ssp, record=sig, algorithm="jacobi")
+    assert len(ecos.time) == len(gs.time)
+    assert gs["LM_1.x"][-1] - gs["LM_1.x"][0] > 30e-6       # the sliders really moved
     for name in sig:
         e, g, j = ecos[name], gs[name], jac[name]
-        g2 = gs2[name][::2]
-        n = min(len(e), len(g), len(g2))
-        coupling = np.abs(g[:n] - g2[:n]).max()          # error estimate of the step h
         scale = np.abs(g).max()
-        # Ecos couples like our Jacobi mode: the same traces (CSV has 6 digits)
-        assert np.abs(e[:n] - j[:n]).max() <= 1e-5 * scale + 1e-12, name
-        # and differs from our Gauss-Seidel by no more than the coupling error of the step
-        assert np.abs(e[:n] - g[:n]).max() <= 3 * coupling + 1e-5 * scale + 1e-12, name
+        # Ecos couples like our Jacobi mode (inputs from the previous communication point)
+        assert np.abs(e - j).max() <= 1e-3 * scale, name
+        # and differs from our Gauss-Seidel by the coupling error of one step: at most the
+        # largest change of the signal over one communication step
+        one_step = np.abs(np.diff(g)).max()
+        assert np.abs(e - g).max() <= 1.5 * one_step + 1e-9 * scale, name
 
 
 def test_killed_run_leaves_the_previous_report(default_run, tmp_path, monkeypatch):

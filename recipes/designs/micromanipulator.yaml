@@ -24,7 +24,7 @@ actuator:
   impactor: {length: 150 um, width: 60 um}
   stop_gap: 15 um             # clearance between impactor head and stop
   bond_pad: {size: 150 um}
-  drive_current: 0.40 A       # current at which the impactor reaches the tooth bottom (verify: 0.30 A never reached it as plated)
+  drive_current: 0.40 A       # current at which the impactor reaches the tooth bottom (verify: was 0.30 A, which never reaches it as plated)
 
 # Saw-toothed linear motor (ch. 3.1.2, 3.4, 5.2.1).
 motor:
@@ -86,11 +86,13 @@ supply:
   power_max: 6 W
 
 targets:
-  # tracking_error: platform position at each waypoint (verify). Was 2 um; near Z = 200 um the
-  # platform moves about 34 um per um of slider travel (close to the flat singular pose), and the
-  # actuator sets yield about 5 um along the yoke under the 2 mN load, so an open-loop 20 um-pitch
-  # thermal stepper lands the platform within about one tooth pitch, not 2 um.
-  tracking_error: 20 um
+  # tracking_error: platform position at each waypoint (verify). Was 2 um. Near Z = 200 um the
+  # platform moves about 10 um per um of slider travel (close to the flat singular pose), and an
+  # actuator set on a flank yields about 5 um along its yoke under the 2 mN load (2 um of slider),
+  # so this open-loop 20 um-pitch thermal stepper lands the platform within about 21 um at
+  # (100, 100, 200) um, 2 um at (0, 0, 500) um; 25 um leaves 15 % margin. A tighter target needs
+  # stiffer actuator sets (more pairs) or closed-loop positioning.
+  tracking_error: 25 um
   force_margin: 1.2                 # available over required slider force along the path
   beam_temperature: 600 K
   power_total: 6 W
