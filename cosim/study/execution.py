@@ -37,26 +37,27 @@ def evaluate_sample(study, source, index: int) -> dict:
     start = time.perf_counter()
     result = {"index": index, "seed": study.seed, "rng_key": study.rng_key(index), "inputs": inputs,
               "verdict": "error", "margins": {}, "error": None}
-    try:
-        evaluate = resolve_evaluator(study.evaluator)
-        varied = design_paths.apply_overrides(source.load(), inputs)
-        if getattr(evaluate, "takes_file", False):  # e.g. the verification run: a design file
-            with tempfile.TemporaryDirectory(prefix="ligafab-sample-") as tmp:
+    with tempfile.TemporaryDirectory(prefix="ligafab-sample-") as tmp:
+        try:
+            evaluate = resolve_evaluator(study.evaluator)
+            varied = design_paths.apply_overrides(source.load(), inputs)
+            if getattr(evaluate, "takes_file", False):  # e.g. the verification run: a design file
                 out = evaluate(source.write_sample(tmp, inputs, f"# sample {index}\n"))
-        else:
-            out = evaluate(varied)
-        verdict = out.get("verdict")
-        if verdict not in ("pass", "fail"):
-            raise LigafabError(f"evaluator returned verdict {verdict!r} (expected pass or fail)")
-        result["verdict"] = verdict
-        result["margins"] = {str(k): (None if v is None else float(v))
-                             for k, v in dict(out.get("margins", {})).items()}
-    except Exception as exc:  # one bad sample is a result ('error'), not the end of the study
-        text = f"{type(exc).__name__}: {exc}"
-        if not isinstance(exc, (LigafabError, ValueError)):  # a bug somewhere: say where
-            frame = traceback.extract_tb(exc.__traceback__)[-1]
-            text += f" (at {frame.filename}:{frame.lineno})"
-        result["error"] = text
+            else:
+                out = evaluate(varied)
+            verdict = out.get("verdict")
+            if verdict not in ("pass", "fail"):
+                raise LigafabError(f"evaluator returned verdict {verdict!r} (expected pass or fail)")
+            result["verdict"] = verdict
+            result["margins"] = {str(k): (None if v is None else float(v))
+                                 for k, v in dict(out.get("margins", {})).items()}
+        except Exception as exc:  # one bad sample is a result ('error'), not the end of the study
+            text = f"{type(exc).__name__}: {exc}"
+            if not isinstance(exc, (LigafabError, ValueError)):  # a bug somewhere: say where
+                frame = traceback.extract_tb(exc.__traceback__)[-1]
+                text += f" (at {frame.filename}:{frame.lineno})"
+            # the worker's temporary folder is no part of the result (same text on every worker)
+            result["error"] = text.replace(tmp, f"<sample {index}>")
     result["elapsed"] = time.perf_counter() - start
     return result
 
