@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 from ligafab.layout import params as P
-from ligafab.layout.geom import Cell, Text, mirror_x, mirror_y, rect, wedge_margin
+from ligafab.layout.geom import Cell, Text, mirror_x, mirror_y, path_polygon, rect, wedge_margin
 
 ANCHOR = ("L1", "L2")     # anchored to the substrate: L2 over L1 of the same outline
 DOC = "DOC"               # documentation layer (not a mask): waiver zones
@@ -55,10 +55,13 @@ def impactor_teeth(p: P.ActuatorParams) -> list:
     width = n * t.pitch - t.tip_flat
     x = -width / 2
     yb, h = p.head_bottom, t.depth
+    # the slope runs on into the head (no tooth vertex on the head's edge): up by e, left by e tan
+    e = min(p.overlap, (t.tip_flat / 2 - 0.5) / math.tan(t.angle))
+    dx = e * math.tan(t.angle)
     out = []
     for _ in range(n):
-        poly = np.array([[x, yb + p.overlap], [x, yb], [x + t.travel, yb - h],
-                         [x + t.travel + t.tip_flat, yb - h], [x + t.travel + t.tip_flat, yb + p.overlap]])
+        poly = np.array([[x - dx, yb + e], [x + t.travel, yb - h],
+                         [x + t.travel + t.tip_flat, yb - h], [x + t.travel + t.tip_flat, yb + e]])
         out.append(mirror_x(poly) if p.direction > 0 else poly)
         x += t.pitch
     return out
@@ -175,31 +178,34 @@ def cap(p: P.CapParams) -> Cell:
 def support(p: P.SupportParams, y_base: float) -> Cell:
     """Folded support beam (L2) from the slider end towards +y, ending on an anchor (L1+L2).
 
-    Segments run along y (they bend as the slider moves along x) and `folds` bars join them.
-    Origin: slider end on its centre line; y_base is the slider half width.
+    Segments run along y (they bend as the slider moves along x), joined by `folds` bends; the
+    meander is one polygon. Origin: slider end on its centre line; y_base is the slider half width.
     """
     c = Cell(P._key((p, y_base), "SUPPORT"))
     w, g = p.width, p.gap
-    lo, hi = y_base, y_base + p.length
+    lo, hi = y_base + w / 2, y_base + p.length - w / 2
+    pts = [(-w / 2 - 1.0, y_base - 2 * w)]           # starts inside the slider's last corner
     for k in range(p.folds + 1):
-        x = -w + k * (w + g)
-        c.rect("L2", x, y_base - 2 * w if k == 0 else lo, x + w, hi)
-        if k < p.folds:
-            yb = hi - w if k % 2 == 0 else lo
-            c.rect("L2", x, yb, x + 2 * w + g, yb + w)
-    x_last = -w + p.folds * (w + g)
+        x = -w / 2 - 1.0 + k * (w + g)
+        if k > 0:
+            pts.append((x, pts[-1][1]))
+        pts.append((x, hi if k % 2 == 0 else lo))
+    x_last = pts[-1][0]
+    c.add("L2", path_polygon(pts, w))
+    a = p.anchor
+    x0 = x_last - 1.0                   # the anchor's edge inside the last segment
     if p.folds % 2 == 0:
-        c.rect(ANCHOR, x_last, hi - w, x_last + p.anchor, hi - w + p.anchor)
+        c.rect(ANCHOR, x0, hi - a / 2, x0 + a, hi + a / 2)
     else:
-        c.rect(ANCHOR, x_last, lo, x_last + p.anchor, lo + p.anchor)
+        c.rect(ANCHOR, x0, lo - w / 2 + 1.0, x0 + a, lo - w / 2 + 1.0 + a)
     return c
 
 
 def support_extent(p: P.SupportParams, y_base: float) -> tuple:
     """(x min, x max, y max) of `support` in its own frame."""
-    x_last = -p.width + p.folds * (p.width + p.gap)
-    hi = y_base + p.length
-    return (-p.width, x_last + p.anchor, max(hi, hi - p.width + p.anchor))
+    x_last = -p.width / 2 - 1.0 + p.folds * (p.width + p.gap)
+    hi = y_base + p.length - p.width / 2
+    return (-p.width - 1.0, x_last - 1.0 + p.anchor, hi + p.anchor / 2 + p.width)
 
 
 # ------------------------------------------------------------------------------------- motor
@@ -286,24 +292,26 @@ def wiring_plan(m: P.MotorParams) -> dict:
 
 
 def _wiring(c: Cell, m: P.MotorParams, x_end: float) -> None:
+    """One polygon per net: first anchor up, lane out, around the slider end, back to the
+    mirrored anchor; further anchors of the net rise into the lane; the pad hangs off the loop."""
     plan = wiring_plan(m)
     tw, ov = m.trace_width, 20.0
-    a_top = m.actuator.top
+    y0 = m.actuator.top - ov
     first = {}
     for x, j in zip(plan["anchors"], plan["nets"]):
-        first.setdefault(j, x)
         h = plan["lanes"][j]
-        for s in (1, -1):
-            poly = rect(x - tw / 2, a_top - ov, x + tw / 2, h + tw / 2)
-            c.add("L1", poly if s > 0 else mirror_y(poly))
-            c.add("L2", poly if s > 0 else mirror_y(poly))
-    for j in range(6):
-        h, X = plan["lanes"][j], plan["loops"][j]
-        lane = rect(first[j] - tw / 2, h - tw / 2, X + tw / 2, h + tw / 2)
-        loop = rect(X - tw / 2, -h - tw / 2, X + tw / 2, h + tw / 2)
-        pad = rect(X + tw / 2 - ov, -m.pad_size / 2, X + tw / 2 - ov + m.pad_size, m.pad_size / 2)
+        if j not in first:
+            first[j] = x
+            X = plan["loops"][j]
+            net = path_polygon([(x, y0), (x, h), (X, h), (X, -h), (x, -h), (x, -y0)], tw)
+            pad = rect(X + tw / 2 - ov, -m.pad_size / 2, X + tw / 2 - ov + m.pad_size,
+                       m.pad_size / 2)
+            for layer in ANCHOR:
+                c.add(layer, net, pad)
+            continue
+        riser = rect(x - tw / 2, y0, x + tw / 2, h)      # ends on the lane's centre line
         for layer in ANCHOR:
-            c.add(layer, lane, mirror_y(lane), loop, pad)
+            c.add(layer, riser, mirror_y(riser))
 
 
 # -------------------------------------------------------------------------------------- limb

@@ -130,3 +130,23 @@ def wedge_margin(pts, half_angle: float) -> float:
     """Smallest distance of the points inside the wedge |angle| <= half_angle about +x."""
     p = np.asarray(pts, dtype=float)
     return float(np.min(p[:, 0] * math.sin(half_angle) - np.abs(p[:, 1]) * math.cos(half_angle)))
+
+
+def path_polygon(points, width: float) -> np.ndarray:
+    """Outline of an axis-parallel polyline drawn `width` wide, as one polygon (mitred corners).
+
+    One polygon per path keeps vertices off other shapes' edges: separate rectangles that meet
+    at a T leave vertices on edges, which 1 nm snapping of rotated copies turns into slivers.
+    """
+    p = np.asarray(points, dtype=float)
+    d = np.diff(p, axis=0)
+    d = d / np.linalg.norm(d, axis=1)[:, None]
+    n = np.stack([-d[:, 1], d[:, 0]], axis=1) * (width / 2)
+    left, right = [p[0] + n[0]], [p[0] - n[0]]
+    for i in range(1, len(p) - 1):
+        m = n[i - 1] + n[i] if abs(float(np.dot(d[i - 1], d[i]))) < 1e-9 else n[i]
+        left.append(p[i] + m)
+        right.append(p[i] - m)
+    left.append(p[-1] + n[-1])
+    right.append(p[-1] - n[-1])
+    return np.vstack([right, left[::-1]])
