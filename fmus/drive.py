@@ -9,7 +9,7 @@ only use the instants a linear ramp crosses those levels, so they hold unchanged
 With `exponent` n the current is I = I_m L^(1/n) for a triangular drive level L (n = 2: triangular
 Joule power, for which a V-beam's displacement is close to linear in time as fig 5.5 assumes) and
 Vc/Vm = (I_c/I_m)^n. Lock sets (1-2 backward, 3-4 forward with four pairs) follow the reversed
-triangle with its fast edge collapsed onto the seat instant (see core.h).
+triangle with its fast edge removed and `lock_delay` cycles of wait after the seat (see core.h).
 
 The signals are functions of the cycle phase psi = (x_cmd - x_cmd(0)) / tooth, so the drive
 frequency is v / tooth at every speed and the last cycle is the partial one the remaining travel
@@ -44,7 +44,8 @@ class _CParams(ctypes.Structure):
                 ("durations", ctypes.c_double * (MAX_WAYPOINTS - 1)),
                 ("accel", ctypes.c_double), ("mech", _CMech), ("limb", ctypes.c_int),
                 ("tooth", ctypes.c_double), ("I_m", ctypes.c_double), ("I_c", ctypes.c_double),
-                ("exponent", ctypes.c_double), ("sequence", ctypes.c_int)]
+                ("exponent", ctypes.c_double), ("lock_delay", ctypes.c_double),
+                ("sequence", ctypes.c_int)]
 
 
 @dataclass(frozen=True)
@@ -56,10 +57,11 @@ class DriveParams:
     mech: Mechanism = field(default_factory=Mechanism)
     limb: int = 1
     tooth: float = 20e-6
-    I_m: float = 0.485
-    I_c: float = 0.2
-    exponent: float = 1.0        # I = I_m L^(1/n): 1 triangular currents, 2 triangular power
-    sequence: str = "four_pairs_backward"
+    I_m: float = 0.45            # ch. 4.3 beam carrying 2.4 mN at the root (levels_for_actuator)
+    I_c: float = 0.31            # ... and at first contact half way down a flank
+    exponent: float = 2.0        # I = I_m L^(1/n): 1 triangular currents, 2 triangular power
+    lock_delay: float = 0.25     # cycles a lock set waits after its seat (clipped to duty - 1/2)
+    sequence: str = "two_pairs"
 
     def _c(self) -> _CParams:
         wp = np.asarray(self.waypoints, dtype=float)
@@ -75,7 +77,7 @@ class DriveParams:
             raise ValueError(f"sequence = {self.sequence!r}: allowed {sorted(SEQUENCES)}")
         if not isinstance(self.limb, int) or isinstance(self.limb, bool):
             raise ValueError(f"limb = {self.limb!r}: must be 1, 2 or 3")
-        for name in ("acceleration", "tooth", "I_m", "I_c", "exponent"):
+        for name in ("acceleration", "tooth", "I_m", "I_c", "exponent", "lock_delay"):
             if not isinstance(getattr(self, name), (int, float)):
                 raise ValueError(f"{name} = {getattr(self, name)!r}: must be a number")
         p = _CParams()
@@ -91,6 +93,7 @@ class DriveParams:
         p.I_m = float(self.I_m)
         p.I_c = float(self.I_c)
         p.exponent = float(self.exponent)
+        p.lock_delay = float(self.lock_delay)
         p.sequence = SEQUENCES[self.sequence]
         return p
 
@@ -115,8 +118,8 @@ def _lib() -> ctypes.CDLL:
     lib.dr_ideal.argtypes = [ctypes.c_double] * 3 + [_DBL_P, _DBL_P, ctypes.c_void_p]
     lib.dr_currents_batch.restype = ctypes.c_int
     lib.dr_currents_batch.argtypes = [ctypes.c_size_t, _DBL_P, _INT_P, ctypes.c_double,
-                                      ctypes.c_double, ctypes.c_double, ctypes.c_int, _DBL_P,
-                                      ctypes.c_void_p]
+                                      ctypes.c_double, ctypes.c_double, ctypes.c_double,
+                                      ctypes.c_int, _DBL_P, ctypes.c_void_p]
     lib.dr_evaluate.restype = ctypes.c_int
     lib.dr_evaluate.argtypes = [ctypes.POINTER(_CParams), ctypes.c_size_t, _DBL_P, _DBL_P, _INT_P,
                                 ctypes.c_void_p]
@@ -164,7 +167,7 @@ def frequency(v, tooth: float):
 
 
 def currents(psi, I_m: float, I_c: float, sequence: str = "four_pairs", direction=None,
-             exponent: float = 1.0) -> np.ndarray:
+             exponent: float = 1.0, lock_delay: float = 0.25) -> np.ndarray:
     """The four set currents (n, 4) at cycle phases psi (see the module docstring); direction
     (+1 / -1, scalar or per point) chooses the driving and the locking sets."""
     if sequence not in SEQUENCES:
@@ -176,8 +179,66 @@ def currents(psi, I_m: float, I_c: float, sequence: str = "four_pairs", directio
     out = np.empty((p.size, 4))
     _call("dr_currents_batch", p.size, p.ctypes.data_as(_DBL_P),
           None if d is None else d.ctypes.data_as(_INT_P), _num("I_m", I_m), _num("I_c", I_c),
-          _num("exponent", exponent), SEQUENCES[sequence], out.ctypes.data_as(_DBL_P))
+          _num("exponent", exponent), _num("lock_delay", lock_delay), SEQUENCES[sequence],
+          out.ctypes.data_as(_DBL_P))
     return out
+
+
+def levels_for_actuator(I, d_free, F_blocked, F_load: float, gap: float, tooth: float = 20e-6,
+                        theta: float = math.radians(30), mu: float = 0.53, k_beam: float = 0.0,
+                        exponent: float = 2.0, margin: float = 1e-6) -> tuple[float, float]:
+    """(I_m, I_c) for a set whose steady characteristic is tabulated (I increasing, d_free(I),
+    F_blocked(I): one side, e.g. from ligafab.fmus.thermal.steady) on a LinearMotor with the
+    default phases, carrying F_load (N) at the slider.
+
+    I_c: the incoming set carries the load at first contact, half way down a flank
+    (d = gap + tooth / (2 tan theta)): F(I_c, d) = F_load / (2 r_f) (eq 3.25), with the motor's
+    force law F = F_blocked (1 - d / d_free) - k_beam d (eqs 3.13-3.15).
+    I_m: the larger of the current that carries the load at the tooth root with `margin` (m) of
+    extra yoke travel and the smallest current with (I_c/I_m)^n <= 1/2 (eqs 5.5-5.7), times
+    1.001."""
+    Ia = np.asarray(I, dtype=float).reshape(-1)
+    df = np.asarray(d_free, dtype=float).reshape(-1)
+    fb = np.asarray(F_blocked, dtype=float).reshape(-1)
+    if not (Ia.shape == df.shape == fb.shape) or Ia.size < 2:
+        raise ValueError("I, d_free, F_blocked: need equal lengths >= 2")
+    if not np.all(np.diff(Ia) > 0):
+        raise ValueError("I: must be strictly increasing")
+    for name, value in (("F_load", F_load), ("gap", gap), ("tooth", tooth), ("k_beam", k_beam),
+                        ("margin", margin)):
+        if _num(name, value) < 0:
+            raise ValueError(f"{name} = {value!r}: must be >= 0")
+    exponent = _num("exponent", exponent)
+    if exponent < 1:
+        raise ValueError(f"exponent = {exponent!r}: must be >= 1")
+    theta = _num("theta", theta)
+    if not 0 < theta < math.pi / 2:
+        raise ValueError(f"theta = {theta!r}: must be in (0, pi/2)")
+    mu = _num("mu", mu)
+    r_f = (math.cos(theta) - mu * math.sin(theta)) / (math.sin(theta) + mu * math.cos(theta))
+    if r_f <= 0:
+        raise ValueError(f"mu = {mu!r}: the wedge cannot drive (mu >= cot(theta))")
+    h = tooth / math.tan(theta)
+    need = F_load / (2 * r_f)
+
+    def current_for(d: float, force: float) -> float:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            F = np.where(df > 0, fb * (1 - d / df), 0.0) - k_beam * d
+        ok = np.flatnonzero(F >= force)
+        if ok.size == 0:
+            raise ValueError(f"the actuator cannot deliver {force:.4g} N at d = {d:.4g} m within "
+                             f"I <= {Ia[-1]:.4g} A")
+        k = ok[0]
+        if k == 0:
+            return float(Ia[0])
+        return float(np.interp(force, [F[k - 1], F[k]], [Ia[k - 1], Ia[k]]))
+
+    I_c = current_for(gap + h / 2, need)
+    K_root = current_for(gap + h + margin, need)
+    I_m = max(K_root, I_c * 2.0 ** (1.0 / exponent)) * 1.001
+    if I_m > Ia[-1]:
+        raise ValueError(f"I_m = {I_m:.4g} A is beyond the tabulated currents (<= {Ia[-1]:.4g} A)")
+    return I_m, I_c
 
 
 def check(params: DriveParams) -> None:

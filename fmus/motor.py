@@ -49,7 +49,7 @@ class MotorParams:
     theta: float = math.radians(30)     # tooth angle between flank and yoke axis (rad)
     mu: float = 0.53                    # flank friction coefficient
     tooth: float = 20 * UM              # tooth travel = pitch (m)
-    gap: float = 0.0                    # engagement gap (m)
+    gap: float = 2e-6                   # engagement gap (m); 0: a powered set never clears its tooth
     phase: tuple = (10 * UM, 0.0, 10 * UM, 0.0)  # set k seated at x0 + phase_k (mod tooth)
     x0: float = 0.0                     # initial slider position (m)
     x_min: float = 0.0                  # rear stop (m)

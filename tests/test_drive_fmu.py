@@ -24,10 +24,11 @@ def test_fmu_matches_the_python_face(fmus, version):
 
     path = str(fmus[version])
     assert validate_fmu(path) == []
-    start = {"limb": 2, "I_m": 0.45, "I_c": 0.15, "sequence": 1}
+    start = {"limb": 2, "I_m": 0.45, "I_c": 0.15, "exponent": 1.0, "sequence": 1}
     res = fmpy.simulate_fmu(path, stop_time=7.8, step_size=5e-3, output_interval=5e-3,
                             start_values=start, output=OUT)
-    sig = dr.signals(dr.DriveParams(limb=2, I_m=0.45, I_c=0.15, sequence="four_pairs"), res["time"])
+    sig = dr.signals(dr.DriveParams(limb=2, I_m=0.45, I_c=0.15, exponent=1.0, sequence="four_pairs"),
+                     res["time"])
     got_I = np.column_stack([res[f"I_{k}"] for k in range(1, 5)])
     np.testing.assert_allclose(got_I, sig.I, rtol=0, atol=1e-12)  # time rounding
     np.testing.assert_allclose(res["x_cmd"], sig.x_cmd, rtol=0, atol=1e-15)
@@ -56,4 +57,4 @@ def test_fmu_trajectory_parameters(fmus):
 
 def test_fmu_refuses_bad_levels(fmus):
     with pytest.raises(Exception):
-        fmpy.simulate_fmu(str(fmus[2]), stop_time=0.1, start_values={"I_m": 0.3, "I_c": 0.2})
+        fmpy.simulate_fmu(str(fmus[2]), stop_time=0.1, start_values={"I_m": 0.3, "I_c": 0.25})

@@ -9,6 +9,7 @@ from ligafab.fmus import drive as dr
 from ligafab.fmus import manipulator as mp
 
 UM = 1e-6
+LIN = dict(I_m=0.485, I_c=0.2, exponent=1.0)   # triangular currents, Vc/Vm = 0.2/0.485
 
 
 def thesis_signals(Vm1, Vc1, s1, Vm2, Vc2, s2):
@@ -69,7 +70,7 @@ def test_commanded_slider_positions_are_the_manipulator_ik(path_3_6_2, limb):
 
 def test_frequency_is_velocity_over_tooth_and_signals_are_the_thesis_triangles(path_3_6_2):
     t, Q = path_3_6_2
-    p = dr.DriveParams(limb=2, sequence="four_pairs")
+    p = dr.DriveParams(limb=2, sequence="four_pairs", **LIN)
     sig = dr.signals(p, t)
     mech = mp.Mechanism()
     s = mech.P0 - mp.inverse_kinematics(mech, Q).P[:, 1]
@@ -81,7 +82,7 @@ def test_frequency_is_velocity_over_tooth_and_signals_are_the_thesis_triangles(p
     assert sig.f_drive.max() == pytest.approx(np.abs(v).max() / 20e-6, rel=2e-3)
     # the signals: triangles of duty I_m/(2(I_m - I_c)), 180 deg apart, over psi = int f dt;
     # the sets of the other direction lock with the reversed triangle (fig 5.2), held at 0 over
-    # its fast edge (core.h)
+    # its fast edge and for lock_delay cycles after the seat (core.h)
     duty = 0.485 / (2 * (0.485 - 0.2))
     psi = (s - s[0]) / 20e-6
     c = 0.2 / 0.485
@@ -91,7 +92,8 @@ def test_frequency_is_velocity_over_tooth_and_signals_are_the_thesis_triangles(p
         last = d if d != 0 else last
         dirs[i] = last
     tri = lambda u: triangle(u, duty, 0.485)
-    lock = lambda u: np.where(np.mod(u, 1.0) <= duty, 0.485 * np.mod(u, 1.0) / duty, 0.0)
+    delay = 0.25                    # lock_delay: a lock set enters a quarter cycle after its seat
+    lock = lambda u: np.where(np.mod(u, 1.0) <= duty - delay, 0.485 * np.mod(u, 1.0) / duty, 0.0)
     fwd = dirs > 0
     expect = np.column_stack([
         np.where(fwd, tri(psi + c * duty), lock(psi + c * duty)),
@@ -109,7 +111,8 @@ def test_partial_last_cycle_and_locking():
     """A 50 um rise of the platform: limb 1's slider travel is not a whole number of teeth; the
     signals stop at the fraction of a cycle it needs and hold (the locking state)."""
     wp = ((0.0, 0.0, 200 * UM), (0.0, 0.0, 250 * UM))
-    p = dr.DriveParams(waypoints=wp, durations=(1.0,), acceleration=300 * UM, sequence="two_pairs")
+    p = dr.DriveParams(waypoints=wp, durations=(1.0,), acceleration=300 * UM, sequence="two_pairs",
+                       **LIN)
     t = np.linspace(0, 1.5, 1501)
     sig = dr.signals(p, t)
     mech = mp.Mechanism()
@@ -131,7 +134,7 @@ def test_partial_last_cycle_and_locking():
 def test_sequences(path_3_6_2):
     t, Q = path_3_6_2
     for seq in ("two_pairs", "four_pairs", "four_pairs_backward"):
-        sig = dr.signals(dr.DriveParams(limb=1, sequence=seq), t)
+        sig = dr.signals(dr.DriveParams(limb=1, sequence=seq, **LIN), t)
         fwd, back = sig.direction == 1, sig.direction == -1
         assert fwd.any() and back.any()
         if seq == "two_pairs":

@@ -5,7 +5,11 @@ The actuator is a V-beam-like quasi-static characteristic, d_free = 70 um (I / 0
 F_blocked = 390 N/m d_free (the ch. 4.3 beam's free displacement at 0.485 A and its thermal
 stiffness), so the drive runs with exponent 2 (triangular Joule power). Levels from the geometry:
 first contact half way down a flank (the other set seated), the root under the largest load lag
-plus 1 um."""
+plus 1 um. Backward the four-pair sequence (fig 5.3) locks the slider.
+
+The second test uses the ThermalActuator's own steady characteristic of the ch. 4.3 beam and the
+default two-pair sequence: backward, without the lock pair, the load pushes the slider back until
+a root face catches it (fig 5.1), up to half a tooth ahead of the command."""
 import math
 
 import numpy as np
@@ -37,7 +41,8 @@ def test_slider_follows_the_ik_under_the_mechanism_load(path, limb):
     margin = 1 * UM
     I_m = I_REF * math.sqrt((GAP + H + lag + margin) / D_REF)
     I_c = I_REF * math.sqrt((GAP + H / 2) / D_REF)
-    sig = dr.signals(dr.DriveParams(limb=limb, I_m=I_m, I_c=I_c, exponent=2.0), t)
+    sig = dr.signals(dr.DriveParams(limb=limb, I_m=I_m, I_c=I_c, exponent=2.0,
+                                    sequence="four_pairs_backward"), t)
     params = lm.MotorParams(gap=GAP, k_beam=0.0, x0=sig.x_cmd[0], x_min=-1e-3)
     run = lm.simulate_drive(params, t, sig.I, load, I_ref=I_REF, d_ref=D_REF, F_ref=K * D_REF,
                             law=2.0)
@@ -54,3 +59,27 @@ def test_slider_follows_the_ik_under_the_mechanism_load(path, limb):
     # moves on, longest near the segment ends where it moves slowly); none remains at the end
     assert run.stall.mean() < 0.1
     assert not run.stall[-100:].any()
+
+
+@pytest.mark.parametrize("limb", [1, 2, 3])
+def test_chain_with_the_thermal_actuator_characteristic(path, limb):
+    ta = pytest.importorskip("ligafab.fmus.thermal")
+    t, F = path
+    load = F[:, limb - 1]
+    vb = ta.VBeam()                                # ch. 4.3: L 3300, w 10, h 40 um, beta 3 deg
+    I = np.linspace(0.0, 0.5, 501)
+    ch = ta.steady(vb, I)
+    k_beam = 64 * 195e9 * (10e-6 ** 3 * 40e-6 / 12) * 2.6762 / (0.85 * 3.3e-3 ** 3)
+    I_m, I_c = dr.levels_for_actuator(I, ch.d_free, ch.F_blocked, load.max(), GAP, k_beam=k_beam)
+    assert (I_c / I_m) ** 2 <= 0.5 < I_c / I_m        # only the power-triangular drive is ideal
+    assert np.interp(I_m, I, ch.T_max) < 600.0
+    sig = dr.signals(dr.DriveParams(limb=limb, I_m=I_m, I_c=I_c), t)
+    params = lm.MotorParams(gap=GAP, k_beam=k_beam, x0=sig.x_cmd[0], x_min=-1e-3)
+    run = lm.simulate(params, t, np.interp(sig.I, I, ch.d_free), np.interp(sig.I, I, ch.F_blocked),
+                      load)
+    err = run.x - sig.x_cmd
+    fwd, back = sig.direction > 0, sig.direction < 0
+    assert np.abs(err[fwd]).max() < T / 4
+    assert np.abs(err[back]).max() <= T / 2 + 1e-9
+    assert abs(err[-1]) <= T / 2
+    assert not run.stall.any()

@@ -139,19 +139,22 @@ def test_reverse_sequence_moves_the_slider_backward():
     x_start = 200 * UM
     I_m, I_c, d_ref = _levels(0.0, 0.0)
     psi = np.linspace(0, -3, 1201)
-    r = _run_psi(psi, I_m, I_c, d_ref, 0.0, sequence="four_pairs", direction=-1, x0=x_start)
+    r = _run_psi(psi, I_m, I_c, d_ref, 0.0, sequence="four_pairs", direction=-1, x0=x_start,
+                 gap=0.0)
     np.testing.assert_allclose(r.x, x_start + T * psi, atol=1e-15)
     assert r.x[-1] == pytest.approx(x_start - 3 * T, abs=1e-15)
 
     F_load = 2.57e-3
-    r = _run_psi(psi, I_m, I_c, d_ref, F_load, sequence="four_pairs", direction=-1, x0=x_start)
+    r = _run_psi(psi, I_m, I_c, d_ref, F_load, sequence="four_pairs", direction=-1, x0=x_start,
+                 gap=0.0)
     lag = F_load / backdrive_3_25() / K * math.tan(TH)
     err = x_start + T * psi - r.x
     assert err.max() == pytest.approx(lag, rel=1e-6)
     assert err.min() >= -1e-15
     assert not r.stall.any()
 
-    r = _run_psi(psi, I_m, I_c, d_ref, F_load, sequence="two_pairs", direction=-1, x0=x_start)
+    r = _run_psi(psi, I_m, I_c, d_ref, F_load, sequence="two_pairs", direction=-1, x0=x_start,
+                 gap=0.0)
     err = x_start + T * psi - r.x
     assert err.max() == pytest.approx(T / 2, rel=1e-9)
     assert err.min() >= -1e-15

@@ -75,15 +75,16 @@ static double dr_tri(double u, double D)
     return (1 - u) / (1 - D);
 }
 
-/* Lock signal: the reversed triangle with its fast edge held at 0 until the seat instant. */
-static double dr_lock(double u, double D)
+/* Lock signal: the reversed triangle held at 0 over its fast edge and for `delay` cycles after
+ * the seat instant (u runs backward through D at the seat). */
+static double dr_lock(double u, double D, double delay)
 {
     u -= floor(u);
-    return u <= D ? u / D : 0.0;
+    return u <= D - delay ? u / D : 0.0;
 }
 
-void dr_currents(double psi, double I_m, double I_c, double exponent, int sequence, int dir,
-                 double I[4])
+void dr_currents(double psi, double I_m, double I_c, double exponent, double lock_delay,
+                 int sequence, int dir, double I[4])
 {
     double Lc = pow(I_c / I_m, exponent);
     double D = 1.0 / (2.0 * (1.0 - Lc));
@@ -92,15 +93,17 @@ void dr_currents(double psi, double I_m, double I_c, double exponent, int sequen
 
     if (D > 1) D = 1;
     cD = Lc * D;
+    if (lock_delay > D - 0.5) lock_delay = D - 0.5;
+    if (lock_delay < 0) lock_delay = 0;
     if (dir == 0) dir = +1;
     if (dir > 0) {
         L[0] = dr_tri(psi + cD, D);
         L[1] = dr_tri(psi + cD + 0.5, D);
-        L[2] = dr_lock(cD - psi, D);
-        L[3] = dr_lock(D - psi, D);
+        L[2] = dr_lock(cD - psi, D, lock_delay);
+        L[3] = dr_lock(D - psi, D, lock_delay);
     } else {
-        L[0] = dr_lock(psi + cD, D);
-        L[1] = dr_lock(psi + cD + 0.5, D);
+        L[0] = dr_lock(psi + cD, D, lock_delay);
+        L[1] = dr_lock(psi + cD + 0.5, D, lock_delay);
         L[2] = dr_tri(cD - psi, D);
         L[3] = dr_tri(D - psi, D);
     }
@@ -116,7 +119,8 @@ void dr_currents(double psi, double I_m, double I_c, double exponent, int sequen
 }
 
 lf_status dr_currents_batch(size_t n, const double *psi, const int *dir, double I_m, double I_c,
-                            double exponent, int sequence, double *I, const lf_logger *log)
+                            double exponent, double lock_delay, int sequence, double *I,
+                            const lf_logger *log)
 {
     size_t i;
     lf_status st = dr_ideal(I_m, I_c, exponent, NULL, NULL, log);
@@ -124,10 +128,12 @@ lf_status dr_currents_batch(size_t n, const double *psi, const int *dir, double 
     if (st >= LF_DISCARD) return st;
     if (sequence < 0 || sequence > 2)
         return lf_log(log, LF_ERROR, "Drive: sequence = %d must be 0, 1 or 2", sequence);
+    if (!dr_fin(lock_delay) || lock_delay < 0 || lock_delay > 0.5)
+        return lf_log(log, LF_ERROR, "Drive: lock_delay = %g cycles must be in [0, 0.5]", lock_delay);
     for (i = 0; i < n; i++) {
         if (!dr_fin(psi[i]))
             return lf_log(log, LF_ERROR, "Drive: psi[%zu] = %g is not finite", i, psi[i]);
-        dr_currents(psi[i], I_m, I_c, exponent, sequence, dir ? dir[i] : +1, I + 4 * i);
+        dr_currents(psi[i], I_m, I_c, exponent, lock_delay, sequence, dir ? dir[i] : +1, I + 4 * i);
     }
     return LF_OK;
 }
@@ -156,6 +162,9 @@ lf_status dr_check(const dr_params *p, const lf_logger *log)
         return lf_log(log, LF_ERROR, "Drive: limb = %d must be 1, 2 or 3", p->limb);
     if (!dr_fin(p->tooth) || p->tooth <= 0)
         return lf_log(log, LF_ERROR, "Drive: tooth = %g m must be finite and > 0", p->tooth);
+    if (!dr_fin(p->lock_delay) || p->lock_delay < 0 || p->lock_delay > 0.5)
+        return lf_log(log, LF_ERROR, "Drive: lock_delay = %g cycles must be in [0, 0.5]",
+                      p->lock_delay);
     if (p->sequence < 0 || p->sequence > 2)
         return lf_log(log, LF_ERROR, "Drive: sequence = %d must be 0 (two pairs), 1 (four pairs) "
                       "or 2 (four pairs backward)", p->sequence);
@@ -225,8 +234,8 @@ lf_status dr_evaluate(const dr_params *p, size_t n, const double *t, double *out
         dir = fabs(v) > 1e-9 * p->tooth ? (v > 0 ? +1 : -1) : 0;
         if (dir != 0) *last_dir = dir;
         psi = (s - s0) / p->tooth;
-        dr_currents(psi, p->I_m, p->I_c, p->exponent, p->sequence, dir != 0 ? dir : *last_dir,
-                    o + DR_OUT_I1);
+        dr_currents(psi, p->I_m, p->I_c, p->exponent, p->lock_delay, p->sequence,
+                    dir != 0 ? dir : *last_dir, o + DR_OUT_I1);
         o[DR_OUT_X_CMD] = s;
         o[DR_OUT_V_CMD] = v;
         o[DR_OUT_X] = Q[0];

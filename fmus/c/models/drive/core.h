@@ -21,8 +21,9 @@
  * signals as functions of psi gives the frequency v/t at every speed of the trapezoidal profile,
  * and the partial last cycle (fig 5.8) for free: the signals stop at the fraction of a cycle the
  * last part of the travel needs and are held there (the locking state: the set that carried the
- * slider keeps its current). At psi = 0 sets 2 and 4 are seated (I_m) and sets 1 and 3 at first
- * contact (I_c), which is the LinearMotor's default phases with x0 = x_cmd(0).
+ * slider keeps its current). At psi = 0 sets 2 and 4 are at their seats (I_m) and sets 1 and 3
+ * at first contact (I_c), which is the LinearMotor's default phases with x0 = x_cmd(0); a set in
+ * the lock role comes in lock_delay cycles after its seat (below).
  *
  * Base triangle R(u), u = psi mod 1: rises 0 -> 1 over the duty D, falls back over 1 - D.
  * Ideal case (eqs 5.1-5.7 with equal sets): D = 1 / (2 (1 - L_c)), phase 180 deg:
@@ -33,9 +34,11 @@
  * forward sequence with four pairs (fig 5.4) sets 3 and 4 lock. A lock set's reversed triangle has
  * its fast edge (the rise to I_m) just before the slider reaches that set's seated position; with
  * right-triangular teeth an impactor coming down then lands on the tip end of the flank and
- * pushes against the motion. So a lock set is held at 0 A over that fast edge and steps to I_m when
- * the slider reaches its seat (the edge collapsed onto the seat instant; the actuator's thermal lag
- * makes the step a ramp of a few ms), then follows the slow side of the reversed triangle.
+ * pushes against the motion. So a lock set is held at 0 A over that fast edge and for lock_delay
+ * cycles after the seat instant, then steps onto the slow side of the reversed triangle (the
+ * previous lock set still controls the retreat meanwhile: its slow side lasts D > 1/2 cycles).
+ * The delay lets a slider that trails its command (the yoke lag under load) pass the seat before
+ * the lock set comes down; it is clipped to D - 1/2.
  */
 #ifndef DR_CORE_H
 #define DR_CORE_H
@@ -68,6 +71,7 @@ typedef struct dr_params {
     double tooth;                       /* tooth travel t (m) */
     double I_m, I_c;                    /* current at the tooth root / at first contact (A) */
     double exponent;                    /* signal law n: I = I_m L^(1/n), n >= 1 */
+    double lock_delay;                  /* cycles a lock set waits after its seat, [0, 0.5] */
     int sequence;                       /* DR_SEQ_* */
 } dr_params;
 
@@ -101,12 +105,13 @@ double dr_frequency(double v, double tooth);
 
 /* The four set currents at cycle phase psi (see the header comment); dir is the direction of the
  * motion (+1 / -1; 0 is treated as +1): it chooses drivers and lock sets. Levels unchecked. */
-void dr_currents(double psi, double I_m, double I_c, double exponent, int sequence, int dir,
-                 double I[4]);
+void dr_currents(double psi, double I_m, double I_c, double exponent, double lock_delay,
+                 int sequence, int dir, double I[4]);
 
 /* dr_currents over n phases: I is n x 4; dir may be NULL (all +1). */
 lf_status dr_currents_batch(size_t n, const double *psi, const int *dir, double I_m, double I_c,
-                            double exponent, int sequence, double *I, const lf_logger *log);
+                            double exponent, double lock_delay, int sequence, double *I,
+                            const lf_logger *log);
 
 /* Validate parameters (LF_ERROR naming the parameter). */
 lf_status dr_check(const dr_params *p, const lf_logger *log);

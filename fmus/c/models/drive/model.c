@@ -72,6 +72,7 @@ static void dr_read_params(const struct lf_vars *v, dr_params *p)
     p->I_m = v->I_m;
     p->I_c = v->I_c;
     p->exponent = v->exponent;
+    p->lock_delay = v->lock_delay;
     p->sequence = v->sequence;
 }
 

@@ -53,10 +53,11 @@ variables:
   - {name: phi3, type: Real, causality: parameter, variability: fixed, start: 5.759586531581287, unit: rad, description: "direction of limb 3 (table 3.2)"}
   - {name: limb, type: Integer, causality: parameter, variability: fixed, start: 1, description: "limb (1 .. 3) whose motor this drive feeds"}
   - {name: tooth, type: Real, causality: parameter, variability: fixed, start: 2.0e-5, unit: m, description: "tooth travel of the motor (slider advance per drive cycle)"}
-  - {name: I_m, type: Real, causality: parameter, variability: fixed, start: 0.485, unit: A, description: "current at which a set reaches the tooth root under the load (the thesis's Vm; set it from the ThermalActuator)"}
-  - {name: I_c, type: Real, causality: parameter, variability: fixed, start: 0.2, unit: A, description: "current at which a set first contacts the slider (the thesis's Vc); needs (I_c/I_m)^exponent <= 1/2"}
-  - {name: exponent, type: Real, causality: parameter, variability: fixed, start: 1.0, description: "signal law n: I = I_m L^(1/n) with L the triangular drive level (1: triangular currents; 2: triangular Joule power, displacement ~ linear in time for a V-beam)"}
-  - {name: sequence, type: Integer, causality: parameter, variability: fixed, start: 2, description: "0 two pairs per direction, 1 four pairs both ways (figs 5.3-5.4), 2 four pairs backward only (ch. 5.2.1)"}
+  - {name: I_m, type: Real, causality: parameter, variability: fixed, start: 0.45, unit: A, description: "current at which a set carries the load at the tooth root (the thesis's Vm; from the ThermalActuator, see ligafab.fmus.drive.levels_for_actuator; default: ch. 4.3 beam, 2.4 mN)"}
+  - {name: I_c, type: Real, causality: parameter, variability: fixed, start: 0.31, unit: A, description: "current at which the incoming set carries the load at first contact half way down a flank (the thesis's Vc; default: ch. 4.3 beam, 2.4 mN); needs (I_c/I_m)^exponent <= 1/2"}
+  - {name: exponent, type: Real, causality: parameter, variability: fixed, start: 2.0, description: "signal law n: I = I_m L^(1/n) with L the triangular drive level (1: triangular currents; 2: triangular Joule power, displacement ~ linear in time for a V-beam)"}
+  - {name: lock_delay, type: Real, causality: parameter, variability: fixed, start: 0.25, description: "cycles a lock set stays at 0 A after its seat instant before stepping onto its reversed triangle (clipped to duty - 1/2)"}
+  - {name: sequence, type: Integer, causality: parameter, variability: fixed, start: 0, description: "0 two pairs per direction, 1 four pairs both ways (figs 5.3-5.4), 2 four pairs backward only (ch. 5.2.1)"}
   - {name: I_1, type: Real, causality: output, variability: continuous, unit: A, description: "actuation current of set 1 (forward teeth)"}
   - {name: I_2, type: Real, causality: output, variability: continuous, unit: A, description: "actuation current of set 2 (forward teeth)"}
   - {name: I_3, type: Real, causality: output, variability: continuous, unit: A, description: "actuation current of set 3 (reverse teeth)"}

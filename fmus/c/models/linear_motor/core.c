@@ -289,7 +289,7 @@ static void lm_fill_outputs(const lm_ctx *c, const lm_state *s, double F_load, i
 {
     const lm_params *p = c->p;
     double drive_f = 0.0, drive_r = 0.0, resist_f = 0.0, resist_r = 0.0;
-    int pressing_unseated[2] = {0, 0}, seated[2] = {0, 0};
+    int pressing_unseated[2] = {0, 0}, seated[2] = {0, 0}, pressing[2] = {0, 0};
     int k, want;
 
     out[LM_OUT_X] = s->x;
@@ -303,6 +303,7 @@ static void lm_fill_outputs(const lm_ctx *c, const lm_state *s, double F_load, i
             if (D < d) d = D;
             if (F > 0 && w < p->tooth * (1 - 1e-9)) pressing_unseated[lm_sign[k] > 0 ? 0 : 1] = 1;
             if (w >= p->tooth * (1 - 1e-9)) seated[lm_sign[k] > 0 ? 0 : 1] = 1;
+            if (F > 0) pressing[lm_sign[k] > 0 ? 0 : 1] = 1;
         }
         out[LM_OUT_D1 + k] = d;
         out[LM_OUT_F1 + k] = F;
@@ -325,7 +326,7 @@ static void lm_fill_outputs(const lm_ctx *c, const lm_state *s, double F_load, i
     }
     out[LM_OUT_STALL] = (F_load != 0 && out[LM_OUT_F_AVAIL] < fabs(F_load) * (1 - 1e-9) &&
                          pressing_unseated[want > 0 ? 0 : 1] && !seated[want > 0 ? 0 : 1] &&
-                         moved_dir == 0) ? 1.0 : 0.0;
+                         !pressing[want > 0 ? 1 : 0] && moved_dir == 0) ? 1.0 : 0.0;
 }
 
 lf_status lm_init(const lm_params *p, const lm_inputs *in, lm_state *s, const lf_logger *log)

@@ -92,7 +92,8 @@ enum {
     LM_OUT_F_AVAIL = LM_OUT_ENGAGED1 + LM_NSETS, /* driving force available against the load, N */
     LM_OUT_STALL,       /* 1 when the slider did not move although sets pushing against the load
                          * press short of their root without delivering it (F_avail < |F_load|)
-                         * and no set of that direction sits in its root (a hand-over wait) */
+                         * while no set of that direction sits in its root (a hand-over wait)
+                         * and no set of the other direction presses (a backward sequence) */
     LM_NOUT
 };
 

@@ -9,7 +9,7 @@ variables:
   - {name: theta, type: Real, causality: parameter, variability: fixed, start: 0.5235987755982988, unit: rad, description: "tooth angle between flank and yoke axis (slider advance = yoke advance * tan(theta))"}
   - {name: mu, type: Real, causality: parameter, variability: fixed, start: 0.53, description: "friction coefficient on the flank (independent of theta; eq 3.25)"}
   - {name: tooth, type: Real, causality: parameter, variability: fixed, start: 2.0e-5, unit: m, description: "tooth travel = tooth pitch (slider advance per drive cycle)"}
-  - {name: gap, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "engagement gap (yoke displacement at which the impactor tip reaches the tooth-tip line)"}
+  - {name: gap, type: Real, causality: parameter, variability: fixed, start: 2.0e-6, unit: m, description: "engagement gap (yoke displacement at which the impactor tip reaches the tooth-tip line); with 0 a set at any current stays in its tooth"}
   - {name: phase_1, type: Real, causality: parameter, variability: fixed, start: 1.0e-5, unit: m, description: "set 1 is seated at the tooth root when x = x0 + phase_1 (mod tooth)"}
   - {name: phase_2, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: m, description: "set 2 seated at x = x0 + phase_2 (mod tooth)"}
   - {name: phase_3, type: Real, causality: parameter, variability: fixed, start: 1.0e-5, unit: m, description: "set 3 (reverse teeth) seated at x = x0 + phase_3 (mod tooth)"}
