@@ -68,3 +68,22 @@ def test_killed_and_restarted_study_matches_uninterrupted(tmp_path):
     assert stored(out) == stored(reference)
     for name in ("results.csv", "results.parquet"):
         assert (out / name).read_bytes() == (reference / name).read_bytes()
+
+
+def test_results_of_another_study_are_never_mixed_in(tmp_path):
+    """The store belongs to one study (digest of study, design and evaluator texts)."""
+    import pytest
+    from ligafab.errors import LigafabError
+    out = tmp_path / "out"
+    first = load_study(write_study(tmp_path, samples=2, seed=5))
+    os.environ["LIGAFAB_TEST_DELAY"] = "0"
+    try:
+        run_study(first, out, workers=1, progress=False, only=[0])
+        (tmp_path / "other").mkdir()
+        other = load_study(write_study(tmp_path / "other", samples=2, seed=6))
+        with pytest.raises(LigafabError, match="different study"):
+            run_study(other, out, workers=1, progress=False, only=[0])
+        again = run_study(first, out, workers=1, progress=False, only=[0])
+        assert again.skipped == 1 and again.stored == 0
+    finally:
+        del os.environ["LIGAFAB_TEST_DELAY"]

@@ -8,12 +8,16 @@ Public API:
     wilson_interval(passed, n)                     yield interval (Wilson 1927)
     apply_overrides(design, overrides)             a design with dotted paths replaced
     size_design(design, ...) -> Sizing             ch. 4.3 / fig 4.11 sizing (ligafab size)
+    sized_design_text(design_file, sizing)         the sized design document
+
+Evaluators (`evaluate(design) -> {"verdict", "margins"}`): ligafab.cosim.study.evaluators.
 """
 from .analysis import summarize, wilson_interval
 from .document import Study, load_study
 from .paths import apply_overrides
 from .runner import StudyRun, run_study
+from .sizing import Sizing, size_design, sized_design_text
 from .store import ResultsStore
 
-__all__ = ["Study", "StudyRun", "ResultsStore", "load_study", "run_study", "summarize",
-           "wilson_interval", "apply_overrides"]
+__all__ = ["Study", "StudyRun", "ResultsStore", "Sizing", "load_study", "run_study", "summarize",
+           "wilson_interval", "apply_overrides", "size_design", "sized_design_text"]
