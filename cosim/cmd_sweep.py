@@ -27,9 +27,10 @@ def add_arguments(p):
 
 def run(args) -> int:
     from ligafab.cosim.study import load_study, run_study
-    from ligafab.cosim.study.runner import sample_design_text
-    from ligafab.atomic import write_text
     from pathlib import Path
+
+    from ligafab.cosim.study.paths import DesignSource
+    from ligafab.cosim.study.runner import write_sample_design
 
     if args.workers is not None and args.workers < 1:
         raise LigafabError("--workers must be >= 1")
@@ -41,12 +42,12 @@ def run(args) -> int:
                        fresh=args.fresh, progress=not args.no_progress, chunk=args.chunk)
     if args.only is not None:
         from ligafab.cosim.study.store import ResultsStore
+        source = DesignSource.of(study.design_file)
         with ResultsStore(out / "results.sqlite") as store:
             for i in sorted(set(args.only)):
                 row = store.rows(only=i)[0]
-                name = out / "samples" / f"sample_{i}.yaml"
-                write_text(name, sample_design_text(study, row["inputs"], i))
-                row["design_file"] = str(name)
+                row["design_file"] = str(out / write_sample_design(study, source, out, "samples", i,
+                                                                   row["inputs"]))
                 print(json.dumps(row, sort_keys=True))
         return 0
     s = result.summary

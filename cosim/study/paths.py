@@ -298,13 +298,14 @@ class DesignSource:
     def load(self):
         return _parse_source(self)
 
-    def write_sample(self, folder, overrides: dict, header: str = "") -> str:
-        """Write the design with `overrides` as folder/designs/<name>.yaml, its process recipe
-        beside it in folder/process/ (where the loader looks first); return the design path."""
+    def write_sample(self, folder, overrides: dict, header: str = "", subdir: str = "designs",
+                     name: str | None = None) -> str:
+        """Write the design with `overrides` as folder/<subdir>/<name> and its process recipe in
+        folder/process/ (where the loader looks first, so the file is self-contained)."""
         from pathlib import Path
         from ligafab.atomic import write_text
         folder = Path(folder)
-        design_path = folder / "designs" / Path(self.design_file).name
+        design_path = folder / subdir / (name or Path(self.design_file).name)
         write_text(folder / "process" / Path(self.process_file).name, self.process_text)
         write_text(design_path, design_text_with(self.design_text, overrides, header))
         return str(design_path)

@@ -19,7 +19,6 @@ from ligafab.atomic import write_bytes, write_text
 from ligafab.errors import LigafabError
 
 from . import analysis, paths as design_paths, store as store_mod
-from .paths import design_text_with
 from .document import Study
 from .execution import connect, run_dask, run_local
 
@@ -91,7 +90,7 @@ def run_study(study: Study, out, *, scheduler: str | None = None, client=None, w
         rows = store.rows()
         summary = None
         if report and len(rows) == study.size:
-            summary = write_outputs(study, rows, out)
+            summary = write_outputs(study, rows, out, design)
         return StudyRun(study, out, stored, skipped, store.duplicates, info, summary)
     finally:
         store.close()
@@ -107,11 +106,11 @@ def _progress(study, store, total, initial, enabled):
     return bar
 
 
-def write_outputs(study: Study, rows: list[dict], out: Path) -> dict:
+def write_outputs(study: Study, rows: list[dict], out: Path, source=None) -> dict:
     summary = analysis.summarize(study, rows)
+    source = source or design_paths.DesignSource.of(study.design_file)
     for w in summary["worst"]:
-        name = f"worst/sample_{w['index']}.yaml"
-        write_text(out / name, sample_design_text(study, w["inputs"], w["index"]))
+        name = write_sample_design(study, source, out, "worst", w["index"], w["inputs"])
         w["design_file"] = name
         w["reproduce"] = [f"ligafab verify {out / name}",
                           f"ligafab sweep {study.file} --out {out} --only {w['index']}"]
@@ -133,11 +132,13 @@ def _jsonable(obj):
     return obj
 
 
-def sample_design_text(study: Study, inputs: dict, index: int) -> str:
+def write_sample_design(study: Study, source, out: Path, subdir: str, index: int, inputs: dict) -> str:
+    """out/<subdir>/sample_<index>.yaml (+ out/process/): `ligafab verify` reproduces the sample."""
     header = (f"# Sample {index} of study {study.name} (seed {study.seed}), written by ligafab sweep.\n"
               f"# Base design: {study.design_file}\n"
               + "".join(f"#   {k} = {v!r} (SI)\n" for k, v in inputs.items()))
-    return design_text_with(Path(study.design_file).read_text(encoding="utf-8"), inputs, header)
+    path = source.write_sample(out, inputs, header, subdir=subdir, name=f"sample_{index}.yaml")
+    return str(Path(path).relative_to(out))
 
 
 def summary_markdown(s: dict) -> str:
