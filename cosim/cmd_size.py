@@ -50,7 +50,7 @@ def _quantity(text, dimension, option):
 
 def run(args) -> int:
     from ligafab.atomic import write_text
-    from ligafab.cosim.study.sizing import size_design, sized_design_text
+    from ligafab.cosim.study.sizing import fit_layout, size_design, sized_design_text, sized_overrides
     from ligafab.process.recipes import default_design_path, load_design
 
     design_file = Path(args.design) if args.design else Path(str(default_design_path()))
@@ -62,9 +62,13 @@ def run(args) -> int:
             kw[key] = _quantity(text, dim, opt)
     s = size_design(design, conservative=not args.non_conservative, **kw)
     out = Path(args.out or f"sized-{design.name}.yaml")
-    write_text(out, sized_design_text(str(design_file), s))
+    overrides, changes, problem = fit_layout(str(design_file), sized_overrides(s))
+    write_text(out, sized_design_text(str(design_file), s, overrides, changes))
     if args.json:
-        print(json.dumps(s.as_dict(), indent=2, sort_keys=True, default=str))
+        doc = s.as_dict()
+        doc["layout_changes"] = [{"field": f, "from": a, "to": b} for f, a, b in changes]
+        doc["layout_problem"] = problem
+        print(json.dumps(doc, indent=2, sort_keys=True, default=str))
     else:
         um, mN = 1e6, 1e3
         print(f"Sizing of {design.name} (fig 4.11, {'conservative' if s.conservative else 'non-conservative'} "
@@ -85,5 +89,9 @@ def run(args) -> int:
         for c in s.checks:
             print(f"  check {c.name:18s} {'ok  ' if c.ok else 'FAIL'} {c.achieved:.4g} vs {c.required:.4g} "
                   f"{c.unit}  ({c.text})")
+        for field, old, new in changes:
+            print(f"  layout: {field} {old * um:g} um -> {new * um:g} um (so the masks can draw it)")
+        if problem:
+            print(f"  layout: NOT drawable as sized: {problem}")
         print(f"  sized design written to {out} (check it with: ligafab verify {out})")
-    return 0 if s.ok else 1
+    return 0 if s.ok and not problem else 1

@@ -90,6 +90,24 @@ def test_cli_writes_a_sized_design_that_loads(tmp_path):
     assert sized.actuator.n_pairs == 1
     assert sized.actuator.drive_current == pytest.approx(0.485, rel=0.01)
     assert sized.motor == load_design(THESIS).motor  # everything else is the input design's
+    from ligafab.layout.masks import build
+    build(sized)  # and the masks can draw it (no InputError)
+
+
+def test_sized_design_grows_the_geometry_the_layout_needs(tmp_path):
+    """Sizing the shipped design with its own plated geometry (20 um over a 10 um gap) gives a
+    longer beam; the slider and die grow with it so that the written design can be drawn."""
+    from ligafab.layout.masks import build
+    out = tmp_path / "sized.yaml"
+    default = ROOT / "recipes" / "designs" / "micromanipulator.yaml"
+    proc = subprocess.run([sys.executable, "-m", "ligafab", "size", str(default), "--out", str(out)],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    sized, base = load_design(out), load_design(default)
+    assert "NOT drawable" not in proc.stdout
+    build(sized)
+    if sized.actuator.beam_length > base.actuator.beam_length:
+        assert sized.motor.slider_length >= base.motor.slider_length
 
 
 def test_cli_bad_option_is_an_input_error(tmp_path):

@@ -16,6 +16,8 @@
 6. Current, voltage and power of the set (eq 4.1), checked against the supply and the power
    targets (four sets per motor, three motors, all on as the worst case). If a check fails,
    fig 4.11 loops back: change the V-beam dimensions or the wedge angle.
+7. Written back (`ligafab size`): beam length, pairs and drive current, plus the geometry the
+   mask layout needs for them (anchor width, slider length, die size: fit_layout).
 
 `conservative` selects the heat equation form of the thermal model: True is
 d/dx(k(T) dT/dx) (physically right), False is the dissertation's k(T) d2T/dx2, which is what its
@@ -28,6 +30,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 import warnings
 
 from ligafab.errors import LigafabError
@@ -239,17 +242,71 @@ def size_design(design, *, F_s: float | None = None, conservative: bool = True,
                   checks=tuple(checks), sources=sources)
 
 
-def sized_design_text(design_file: str, sizing: Sizing) -> str:
-    """The design document with the sized beam length, pairs and drive current written back."""
+_AT_LEAST = re.compile(r">=\s*(?:[^=]*=\s*)?([-+]?\d+(?:\.\d*)?(?:[eE][-+]?\d+)?)\s*(nm|um|mm)\s*$")
+
+
+def sized_overrides(sizing: Sizing) -> dict:
+    return {"actuator.beam_length": sizing.L, "actuator.n_pairs": sizing.n_pairs,
+            "actuator.drive_current": round(sizing.I_set, 4)}
+
+
+def fit_layout(design_file: str, overrides: dict, max_rounds: int = 12) -> tuple[dict, list, str | None]:
+    """Grow the geometry that follows from the sized beam until the mask layout can draw it.
+
+    A longer beam or more pairs need a wider anchor, a longer slider and possibly a larger die;
+    the layout's build and checks (ligafab.layout.masks.build, nothing written) name the field
+    and its least value ("allowed: >= 19020 um"), which is taken (rounded up to whole um above the
+    shown digits) and checked again. Returns (overrides, [(field, old, new)], remaining problem or None)."""
+    from ligafab.errors import InputError
+    from ligafab.process.recipes import parse_design
+    try:
+        from ligafab.layout.masks import build as build_masks  # builds and checks, writes nothing
+    except ImportError:
+        return overrides, [], None
+    from .paths import DesignSource, design_text_with, field_kind, nominal
+    source = DesignSource.of(design_file)
+    base = source.load()
+    overrides, changes = dict(overrides), []
+    for _ in range(max_rounds):
+        text = design_text_with(source.design_text, overrides, "")
+        try:
+            build_masks(parse_design(text, design_file, process=base.process))
+            return overrides, changes, None
+        except InputError as exc:
+            m = _AT_LEAST.search(exc.allowed or "")
+            try:
+                kind = field_kind(exc.field) if exc.field else None
+            except KeyError:
+                kind = None
+            if not m or getattr(kind, "dimension", None) != "length" or \
+                    exc.field in ("actuator.beam_length",):
+                return overrides, changes, exc.reason + (f" ({exc.field}: {exc.allowed})" if exc.field else "")
+            # the message rounds its bound to the shown digits: go half a digit above, whole um
+            digits = len(m.group(1).partition(".")[2])
+            scale = {"nm": 1e-3, "um": 1.0, "mm": 1e3}[m.group(2)]
+            new = math.ceil((float(m.group(1)) + 0.5 * 10 ** -digits) * scale) * 1e-6
+            if exc.field in overrides and new <= overrides[exc.field]:
+                return overrides, changes, f"{exc.reason} ({exc.field}: {exc.allowed})"
+            changes = [c for c in changes if c[0] != exc.field]
+            changes.append((exc.field, float(nominal(base, exc.field)), new))
+            overrides[exc.field] = new
+    return overrides, changes, "the layout did not settle"
+
+
+def sized_design_text(design_file: str, sizing: Sizing, overrides: dict | None = None,
+                      changes: list = ()) -> str:
+    """The design document with the sized beam length, pairs and drive current written back
+    (plus the layout consequences found by fit_layout)."""
     from pathlib import Path
     from .paths import design_text_with
-    overrides = {"actuator.beam_length": sizing.L, "actuator.n_pairs": sizing.n_pairs,
-                 "actuator.drive_current": round(sizing.I_set, 4)}
+    overrides = overrides or sized_overrides(sizing)
     notes = [f"# Sized by `ligafab size` (fig 4.11, ch. 4.3) from {design_file}.",
              f"# F_s = {sizing.F_s * 1e3:.4g} mN ({sizing.F_s_source}); F_r = {sizing.F_r * 1e3:.4g} mN "
              f"(eq 3.25); d_r = {sizing.d_r * 1e6:.4g} um.",
              f"# L = {sizing.L * 1e6:.0f} um, {sizing.n_pairs} pair(s), {sizing.I_set:.4g} A, "
              f"{sizing.P_set:.4g} W per set, conservative = {str(sizing.conservative).lower()}."]
+    for path, old, new in changes:
+        notes.append(f"# layout: {path} {old * 1e6:g} um -> {new * 1e6:g} um so the masks can draw it")
     for name in ("h", "gap", "w", "beta"):
         if sizing.sources.get(name) == "option":
             notes.append(f"# NOTE: sized with {name} = {getattr(sizing, name):.6g} (SI) given as an option;"
