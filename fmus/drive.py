@@ -44,7 +44,7 @@ class _CParams(ctypes.Structure):
                 ("durations", ctypes.c_double * (MAX_WAYPOINTS - 1)),
                 ("accel", ctypes.c_double), ("mech", _CMech), ("limb", ctypes.c_int),
                 ("tooth", ctypes.c_double), ("I_m", ctypes.c_double), ("I_c", ctypes.c_double),
-                ("exponent", ctypes.c_double), ("lock_delay", ctypes.c_double),
+                ("I_c_lock", ctypes.c_double), ("exponent", ctypes.c_double), ("lock_delay", ctypes.c_double),
                 ("sequence", ctypes.c_int)]
 
 
@@ -59,9 +59,10 @@ class DriveParams:
     tooth: float = 20e-6
     I_m: float = 0.45            # ch. 4.3 beam carrying 2.4 mN at the root (levels_for_actuator)
     I_c: float = 0.31            # ... and at first contact half way down a flank
+    I_c_lock: float | None = 0.278  # lock set's first contact without load (None: I_c)
     exponent: float = 2.0        # I = I_m L^(1/n): 1 triangular currents, 2 triangular power
     lock_delay: float = 0.25     # cycles a lock set waits after its seat (clipped to duty - 1/2)
-    sequence: str = "two_pairs"
+    sequence: str = "four_pairs_backward"
 
     def _c(self) -> _CParams:
         wp = np.asarray(self.waypoints, dtype=float)
@@ -92,6 +93,9 @@ class DriveParams:
         p.tooth = float(self.tooth)
         p.I_m = float(self.I_m)
         p.I_c = float(self.I_c)
+        if self.I_c_lock is not None and not isinstance(self.I_c_lock, (int, float)):
+            raise ValueError(f"I_c_lock = {self.I_c_lock!r}: must be a number or None")
+        p.I_c_lock = float(self.I_c if self.I_c_lock is None else self.I_c_lock)
         p.exponent = float(self.exponent)
         p.lock_delay = float(self.lock_delay)
         p.sequence = SEQUENCES[self.sequence]
@@ -119,7 +123,7 @@ def _lib() -> ctypes.CDLL:
     lib.dr_currents_batch.restype = ctypes.c_int
     lib.dr_currents_batch.argtypes = [ctypes.c_size_t, _DBL_P, _INT_P, ctypes.c_double,
                                       ctypes.c_double, ctypes.c_double, ctypes.c_double,
-                                      ctypes.c_int, _DBL_P, ctypes.c_void_p]
+                                      ctypes.c_double, ctypes.c_int, _DBL_P, ctypes.c_void_p]
     lib.dr_evaluate.restype = ctypes.c_int
     lib.dr_evaluate.argtypes = [ctypes.POINTER(_CParams), ctypes.c_size_t, _DBL_P, _DBL_P, _INT_P,
                                 ctypes.c_void_p]
@@ -167,7 +171,8 @@ def frequency(v, tooth: float):
 
 
 def currents(psi, I_m: float, I_c: float, sequence: str = "four_pairs", direction=None,
-             exponent: float = 1.0, lock_delay: float = 0.25) -> np.ndarray:
+             exponent: float = 1.0, lock_delay: float = 0.25, I_c_lock: float | None = None
+             ) -> np.ndarray:
     """The four set currents (n, 4) at cycle phases psi (see the module docstring); direction
     (+1 / -1, scalar or per point) chooses the driving and the locking sets."""
     if sequence not in SEQUENCES:
@@ -179,7 +184,7 @@ def currents(psi, I_m: float, I_c: float, sequence: str = "four_pairs", directio
     out = np.empty((p.size, 4))
     _call("dr_currents_batch", p.size, p.ctypes.data_as(_DBL_P),
           None if d is None else d.ctypes.data_as(_INT_P), _num("I_m", I_m), _num("I_c", I_c),
-          _num("exponent", exponent), _num("lock_delay", lock_delay), SEQUENCES[sequence],
+          _num("I_c_lock", I_c if I_c_lock is None else I_c_lock), _num("exponent", exponent), _num("lock_delay", lock_delay), SEQUENCES[sequence],
           out.ctypes.data_as(_DBL_P))
     return out
 
@@ -239,6 +244,28 @@ def levels_for_actuator(I, d_free, F_blocked, F_load: float, gap: float, tooth: 
     if I_m > Ia[-1]:
         raise ValueError(f"I_m = {I_m:.4g} A is beyond the tabulated currents (<= {Ia[-1]:.4g} A)")
     return I_m, I_c
+
+
+def lock_contact_current(I, d_free, F_blocked, gap: float, tooth: float = 20e-6,
+                         theta: float = math.radians(30), k_beam: float = 0.0) -> float:
+    """I_c_lock: the current at which a set's free yoke displacement (with the k_beam term) reaches
+    the flank half way down (d = gap + tooth / (2 tan theta)): first contact without load."""
+    Ia = np.asarray(I, dtype=float).reshape(-1)
+    df = np.asarray(d_free, dtype=float).reshape(-1)
+    fb = np.asarray(F_blocked, dtype=float).reshape(-1)
+    if not (Ia.shape == df.shape == fb.shape) or Ia.size < 2 or not np.all(np.diff(Ia) > 0):
+        raise ValueError("I, d_free, F_blocked: need equal lengths >= 2, I strictly increasing")
+    theta = _num("theta", theta)
+    if not 0 < theta < math.pi / 2:
+        raise ValueError(f"theta = {theta!r}: must be in (0, pi/2)")
+    d = _num("gap", gap) + _num("tooth", tooth) / (2 * math.tan(theta))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        deff = np.where(df > 0, fb / (fb / df + _num("k_beam", k_beam)), 0.0)
+    ok = np.flatnonzero(deff >= d)
+    if ok.size == 0:
+        raise ValueError(f"the actuator does not reach d = {d:.4g} m within I <= {Ia[-1]:.4g} A")
+    k = ok[0]
+    return float(Ia[0]) if k == 0 else float(np.interp(d, [deff[k - 1], deff[k]], [Ia[k - 1], Ia[k]]))
 
 
 def check(params: DriveParams) -> None:

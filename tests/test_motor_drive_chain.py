@@ -7,10 +7,12 @@ stiffness), so the drive runs with exponent 2 (triangular Joule power). Levels f
 first contact half way down a flank (the other set seated), the root under the largest load lag
 plus 1 um. Backward the four-pair sequence (fig 5.3) locks the slider.
 
-The second test uses the ThermalActuator's own steady characteristic of the ch. 4.3 beam and the
-default two-pair sequence: backward, without the lock pair, the load pushes the slider back until
-a root face catches it (fig 5.1), up to half a tooth ahead of the command."""
+The second test uses the ThermalActuator's own steady characteristic of the ch. 4.3 beam with the
+levels from levels_for_actuator / lock_contact_current: with the four-pair backward sequence the
+slider stays within a quarter tooth of the command both ways; with two pairs, backward, the load
+pushes it back until a root face catches it (fig 5.1), up to half a tooth ahead."""
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -71,15 +73,18 @@ def test_chain_with_the_thermal_actuator_characteristic(path, limb):
     ch = ta.steady(vb, I)
     k_beam = 64 * 195e9 * (10e-6 ** 3 * 40e-6 / 12) * 2.6762 / (0.85 * 3.3e-3 ** 3)
     I_m, I_c = dr.levels_for_actuator(I, ch.d_free, ch.F_blocked, load.max(), GAP, k_beam=k_beam)
+    I_cl = dr.lock_contact_current(I, ch.d_free, ch.F_blocked, GAP, k_beam=k_beam)
+    assert I_cl < I_c < I_m
     assert (I_c / I_m) ** 2 <= 0.5 < I_c / I_m        # only the power-triangular drive is ideal
     assert np.interp(I_m, I, ch.T_max) < 600.0
-    sig = dr.signals(dr.DriveParams(limb=limb, I_m=I_m, I_c=I_c), t)
-    params = lm.MotorParams(gap=GAP, k_beam=k_beam, x0=sig.x_cmd[0], x_min=-1e-3)
-    run = lm.simulate(params, t, np.interp(sig.I, I, ch.d_free), np.interp(sig.I, I, ch.F_blocked),
-                      load)
-    err = run.x - sig.x_cmd
-    fwd, back = sig.direction > 0, sig.direction < 0
-    assert np.abs(err[fwd]).max() < T / 4
-    assert np.abs(err[back]).max() <= T / 2 + 1e-9
-    assert abs(err[-1]) <= T / 2
-    assert not run.stall.any()
+    params = lm.MotorParams(gap=GAP, k_beam=k_beam, x0=0.0, x_min=-1e-3)
+    for seq, back_bound in (("four_pairs_backward", T / 4), ("two_pairs", T / 2 + 1e-9)):
+        sig = dr.signals(dr.DriveParams(limb=limb, I_m=I_m, I_c=I_c, I_c_lock=I_cl, sequence=seq), t)
+        run = lm.simulate(replace(params, x0=sig.x_cmd[0]), t, np.interp(sig.I, I, ch.d_free),
+                          np.interp(sig.I, I, ch.F_blocked), load)
+        err = run.x - sig.x_cmd
+        fwd, back = sig.direction > 0, sig.direction < 0
+        assert np.abs(err[fwd]).max() < T / 4, seq
+        assert np.abs(err[back]).max() <= back_bound, seq
+        assert abs(err[-1]) <= back_bound, seq
+        assert not run.stall.any()

@@ -83,27 +83,29 @@ static double dr_lock(double u, double D, double delay)
     return u <= D - delay ? u / D : 0.0;
 }
 
-void dr_currents(double psi, double I_m, double I_c, double exponent, double lock_delay,
-                 int sequence, int dir, double I[4])
+void dr_currents(double psi, double I_m, double I_c, double I_c_lock, double exponent,
+                 double lock_delay, int sequence, int dir, double I[4])
 {
-    double Lc = pow(I_c / I_m, exponent);
-    double D = 1.0 / (2.0 * (1.0 - Lc));
-    double cD, L[4];
+    double Lc = pow(I_c / I_m, exponent), Ll = pow(I_c_lock / I_m, exponent);
+    double D = 1.0 / (2.0 * (1.0 - Lc)), Dl = 1.0 / (2.0 * (1.0 - Ll));
+    double cD, cDl, L[4];
     int fwd_on, rev_on, k;
 
     if (D > 1) D = 1;
+    if (Dl > 1) Dl = 1;
     cD = Lc * D;
-    if (lock_delay > D - 0.5) lock_delay = D - 0.5;
+    cDl = Ll * Dl;
+    if (lock_delay > Dl - 0.5) lock_delay = Dl - 0.5;
     if (lock_delay < 0) lock_delay = 0;
     if (dir == 0) dir = +1;
     if (dir > 0) {
         L[0] = dr_tri(psi + cD, D);
         L[1] = dr_tri(psi + cD + 0.5, D);
-        L[2] = dr_lock(cD - psi, D, lock_delay);
-        L[3] = dr_lock(D - psi, D, lock_delay);
+        L[2] = dr_lock(cDl - psi, Dl, lock_delay);
+        L[3] = dr_lock(Dl - psi, Dl, lock_delay);
     } else {
-        L[0] = dr_lock(psi + cD, D, lock_delay);
-        L[1] = dr_lock(psi + cD + 0.5, D, lock_delay);
+        L[0] = dr_lock(psi + cDl, Dl, lock_delay);
+        L[1] = dr_lock(psi + cDl + 0.5, Dl, lock_delay);
         L[2] = dr_tri(cD - psi, D);
         L[3] = dr_tri(D - psi, D);
     }
@@ -118,14 +120,20 @@ void dr_currents(double psi, double I_m, double I_c, double exponent, double loc
         I[k] = L[k] <= 0 ? 0.0 : (exponent == 1.0 ? I_m * L[k] : I_m * pow(L[k], 1.0 / exponent));
 }
 
+double dr_lock_level(double I_c, double I_c_lock)
+{
+    return (I_c_lock < 0 || I_c_lock > I_c) ? I_c : I_c_lock;
+}
+
 lf_status dr_currents_batch(size_t n, const double *psi, const int *dir, double I_m, double I_c,
-                            double exponent, double lock_delay, int sequence, double *I,
-                            const lf_logger *log)
+                            double I_c_lock, double exponent, double lock_delay, int sequence,
+                            double *I, const lf_logger *log)
 {
     size_t i;
     lf_status st = dr_ideal(I_m, I_c, exponent, NULL, NULL, log);
 
     if (st >= LF_DISCARD) return st;
+    I_c_lock = dr_lock_level(I_c, I_c_lock);
     if (sequence < 0 || sequence > 2)
         return lf_log(log, LF_ERROR, "Drive: sequence = %d must be 0, 1 or 2", sequence);
     if (!dr_fin(lock_delay) || lock_delay < 0 || lock_delay > 0.5)
@@ -133,7 +141,8 @@ lf_status dr_currents_batch(size_t n, const double *psi, const int *dir, double 
     for (i = 0; i < n; i++) {
         if (!dr_fin(psi[i]))
             return lf_log(log, LF_ERROR, "Drive: psi[%zu] = %g is not finite", i, psi[i]);
-        dr_currents(psi[i], I_m, I_c, exponent, lock_delay, sequence, dir ? dir[i] : +1, I + 4 * i);
+        dr_currents(psi[i], I_m, I_c, I_c_lock, exponent, lock_delay, sequence, dir ? dir[i] : +1,
+                    I + 4 * i);
     }
     return LF_OK;
 }
@@ -170,6 +179,8 @@ lf_status dr_check(const dr_params *p, const lf_logger *log)
                       "or 2 (four pairs backward)", p->sequence);
     st = dr_ideal(p->I_m, p->I_c, p->exponent, NULL, NULL, log);
     if (st >= LF_DISCARD) return st;
+    if (!dr_fin(p->I_c_lock))
+        return lf_log(log, LF_ERROR, "Drive: I_c_lock = %g A must be finite", p->I_c_lock);
     st = mp_geometry(&p->mech, &g, log);
     if (st >= LF_DISCARD) return st;
     /* every segment must be feasible with this acceleration (mp_trapezoid_path checks) */
@@ -234,8 +245,8 @@ lf_status dr_evaluate(const dr_params *p, size_t n, const double *t, double *out
         dir = fabs(v) > 1e-9 * p->tooth ? (v > 0 ? +1 : -1) : 0;
         if (dir != 0) *last_dir = dir;
         psi = (s - s0) / p->tooth;
-        dr_currents(psi, p->I_m, p->I_c, p->exponent, p->lock_delay, p->sequence,
-                    dir != 0 ? dir : *last_dir, o + DR_OUT_I1);
+        dr_currents(psi, p->I_m, p->I_c, dr_lock_level(p->I_c, p->I_c_lock), p->exponent,
+                    p->lock_delay, p->sequence, dir != 0 ? dir : *last_dir, o + DR_OUT_I1);
         o[DR_OUT_X_CMD] = s;
         o[DR_OUT_V_CMD] = v;
         o[DR_OUT_X] = Q[0];

@@ -38,7 +38,11 @@
  * cycles after the seat instant, then steps onto the slow side of the reversed triangle (the
  * previous lock set still controls the retreat meanwhile: its slow side lasts D > 1/2 cycles).
  * The delay lets a slider that trails its command (the yoke lag under load) pass the seat before
- * the lock set comes down; it is clipped to D - 1/2.
+ * the lock set comes down; it is clipped to D_l - 1/2. A lock set is back-driven, so it carries the
+ * load with almost no penetration: its own contact level I_c_lock (<= I_c; first contact with no
+ * load) sets its duty D_l = 1/(2 (1 - (I_c_lock/I_m)^n)), so that at each hand-over it is exactly at
+ * the flank and releases at once (with the drivers' loaded I_c it would hold the slider back by
+ * the load lag, and the driver that just left its root would drop back into it).
  */
 #ifndef DR_CORE_H
 #define DR_CORE_H
@@ -70,6 +74,8 @@ typedef struct dr_params {
     int limb;                           /* 1 .. 3 */
     double tooth;                       /* tooth travel t (m) */
     double I_m, I_c;                    /* current at the tooth root / at first contact (A) */
+    double I_c_lock;                    /* first contact of a lock set (no load) (A); negative or
+                                         * above I_c: I_c (dr_lock_level) */
     double exponent;                    /* signal law n: I = I_m L^(1/n), n >= 1 */
     double lock_delay;                  /* cycles a lock set waits after its seat, [0, 0.5] */
     int sequence;                       /* DR_SEQ_* */
@@ -105,13 +111,16 @@ double dr_frequency(double v, double tooth);
 
 /* The four set currents at cycle phase psi (see the header comment); dir is the direction of the
  * motion (+1 / -1; 0 is treated as +1): it chooses drivers and lock sets. Levels unchecked. */
-void dr_currents(double psi, double I_m, double I_c, double exponent, double lock_delay,
-                 int sequence, int dir, double I[4]);
+void dr_currents(double psi, double I_m, double I_c, double I_c_lock, double exponent,
+                 double lock_delay, int sequence, int dir, double I[4]);
+
+/* The lock level used: I_c_lock, or I_c when I_c_lock is negative or above I_c. */
+double dr_lock_level(double I_c, double I_c_lock);
 
 /* dr_currents over n phases: I is n x 4; dir may be NULL (all +1). */
 lf_status dr_currents_batch(size_t n, const double *psi, const int *dir, double I_m, double I_c,
-                            double exponent, double lock_delay, int sequence, double *I,
-                            const lf_logger *log);
+                            double I_c_lock, double exponent, double lock_delay, int sequence,
+                            double *I, const lf_logger *log);
 
 /* Validate parameters (LF_ERROR naming the parameter). */
 lf_status dr_check(const dr_params *p, const lf_logger *log);

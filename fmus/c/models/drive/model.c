@@ -71,6 +71,7 @@ static void dr_read_params(const struct lf_vars *v, dr_params *p)
     p->tooth = v->tooth;
     p->I_m = v->I_m;
     p->I_c = v->I_c;
+    p->I_c_lock = v->I_c_lock;
     p->exponent = v->exponent;
     p->lock_delay = v->lock_delay;
     p->sequence = v->sequence;
