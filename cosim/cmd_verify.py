@@ -23,6 +23,8 @@ def add_arguments(parser) -> None:
     parser.add_argument("--fmu", action="append", default=[], metavar="MODEL=PATH",
                         help="use this FMU for MODEL (Drive, ThermalActuator, LinearMotor, Manipulator); "
                              "it is checked before use")
+    parser.add_argument("--ecos", action="store_true",
+                        help="also run the system in Ecos and compare (DIR/ecos.json)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument("--quiet", "-q", action="store_true", help="print only the verdict line")
 
@@ -49,12 +51,17 @@ def run(args) -> int:
         check_fmu(path)
     progress = not args.no_progress and sys.stderr.isatty()
     report = verify.run(args.design, args.out, step=args.step, progress=progress,
-                        fmu_overrides=overrides)
+                        fmu_overrides=overrides, ecos=args.ecos)
     out = report["_out"]
     if not args.quiet:
         for t in report["targets"]:
             mark = "pass" if t["pass"] else "FAIL"
             print(f"  {mark:4}  {t['name']:<17} {t['reason']}")
+        cmp_ = report.get("ecos_comparison")
+        if cmp_:
+            print(f"  Ecos {cmp_['ecos']} on {cmp_['ssp']}: "
+                  + ("agrees within the coupling error of the step" if cmp_["within_coupling_error"]
+                     else "DIFFERS beyond the coupling error (see ecos.json)"))
         tm = report.get("_timings", {})
         if tm:
             print("  time: " + ", ".join(f"{k} {v:.2f} s" for k, v in tm.items()))

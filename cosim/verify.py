@@ -240,9 +240,34 @@ def static_actuator(design, af) -> dict:
         except ValueError as exc:
             out.update(runaway=True, message=str(exc))
         gap = float(design.motor.engagement_gap)
-        half = 0.5 * float(design.motor.tooth_travel) / math.tan(float(design.motor.tooth_angle))
         out["contact_current"] = contact_current(vb, gap, I)
-        out["flank_contact_current"] = contact_current(vb, gap + half, I)
+        # drive levels from the steady characteristic (one side of a set) and the largest
+        # slider force of the required path (manipulator API, eqs 3.42-3.76)
+        try:
+            from ligafab.fmus import drive as dr_api
+            from ligafab.fmus import manipulator as mp_api
+            mech = mechanism_of(af.parameters["Manipulator"])
+            tt = np.linspace(0.0, float(sum(design.trajectory.durations)), 800)
+            Q, Qd, Qdd = mp_api.trajectory(design.trajectory.waypoints, design.trajectory.durations,
+                                           float(design.trajectory.acceleration), tt)
+            F_path = float(np.abs(mp_api.slider_forces(mech, tt, Q, Qd, Qdd)).max())
+            grid, dfs, fbs = [], [], []
+            for Ik in np.linspace(0.0, 1.5 * I, 61)[1:]:
+                try:
+                    rk = thermal.steady(vb, float(Ik))
+                except ValueError:
+                    break
+                grid.append(float(Ik))
+                dfs.append(float(rk.d_free))
+                fbs.append(float(rk.F_blocked))
+            lm_k = af.parameters["LinearMotor"].get("k_beam", 0.0)
+            I_m_need, I_c = dr_api.levels_for_actuator(
+                grid, dfs, fbs, F_path, gap, float(design.motor.tooth_travel),
+                float(design.motor.tooth_angle), float(design.motor.friction), lm_k, 2.0)
+            out.update(drive_I_c=float(I_c), drive_I_m_needed=float(I_m_need), path_load=F_path)
+        except (ValueError, ImportError) as exc:
+            out["drive_I_c"] = None
+            out["drive_levels_message"] = str(exc)
         try:
             out["current_for_limit"] = float(thermal.current_for_temperature(
                 vb, float(design.targets.beam_temperature)))
@@ -315,45 +340,54 @@ def evaluate_targets(design, res, ports, static: dict, ws, pts, reach, af, stop_
                        "platform position error", f"at waypoint {k + 2} ({_pt(wp[k + 1])})",
                        "the sliders do not land the platform on the required point",
                        {"per_waypoint": [float(e) for e in errs]}))
-    # --- force margin along the whole path: in every drive cycle of a forward stroke (against
-    # the mechanism's load) the peak force the motor's engaged sets deliver through the wedge
-    # (eq 3.25) over the peak force the mechanism needs in that cycle; the worst cycle counts
+    # --- force margin along the whole path. Available: what a seated set pushes at the tooth
+    # root at the drive current (steady state, eq 3.15) through the wedge with friction
+    # (eq 3.25, both sides of the set); required: the slider force the mechanism needs at every
+    # instant of the co-simulated path (eqs 3.42-3.76). The co-simulation's own per-cycle peak of
+    # the motor's available force is kept as a detail (it resolves spikes with the step size).
     F_req = np.column_stack([res[f"Manipulator.{ports.mp_F[i]}"] for i in LIMBS])
+    need = float(np.abs(F_req).max())
+    j_need = int(np.argmax(np.abs(F_req).max(axis=0)))
+    n_need = int(np.argmax(np.abs(F_req[:, j_need])))
+    detail = {}
     if ports.lm_F_avail:
         worst = (math.inf, 0.0, 0)
-        n_cycles = 0
         for j, i in enumerate(LIMBS):
             F_av = res[f"{lm_name(i)}.{ports.lm_F_avail}"]
-            psi = res[f"{drive_name(i)}.psi"] if f"{drive_name(i)}.psi" in res else None
-            v = res[f"{drive_name(i)}.v_cmd"] if f"{drive_name(i)}.v_cmd" in res else None
-            if psi is None or v is None:
+            if f"{drive_name(i)}.psi" not in res or f"{drive_name(i)}.v_cmd" not in res:
                 continue
+            psi, v = res[f"{drive_name(i)}.psi"], res[f"{drive_name(i)}.v_cmd"]
             fwd = (v > 0) & (F_req[:, j] > 0)
             cyc = np.floor(psi + 1e-9)
             for c in np.unique(cyc[fwd]):
                 sel = fwd & (cyc == c)
-                if sel.sum() < 3:
-                    continue
-                n_cycles += 1
-                ratio = float(F_av[sel].max() / F_req[sel, j].max())
-                if ratio < worst[0]:
-                    worst = (ratio, float(t[sel][0]), i)
-        hint = "the motor cannot push the mechanism along the path"
-        if static.get("F_at_required") is not None:
-            hint += (f"; one actuator set gives {T.fmt(static['F_at_required'], 'N')} at the "
-                     f"{T.fmt(static['required_deflection'], 'm')} deflection the teeth need")
-        stall = {i: float(res[f"{lm_name(i)}.{ports.lm_stall}"].mean()) for i in LIMBS} if ports.lm_stall else {}
-        if n_cycles == 0:
-            out.append(T.not_evaluated("force_margin", tg.force_margin, "1",
-                                       "no forward stroke against the load on the path", "lower"))
-        else:
-            out.append(T.lower("force_margin", tg.force_margin, worst[0], "1",
-                               "peak available over peak required slider force per drive cycle",
-                               f"(worst of {n_cycles} forward cycles: motor {worst[2]} at t = {worst[1]:.3g} s)",
-                               hint, {"stall_fraction": stall, "cycles": n_cycles}))
+                if sel.sum() >= 3:
+                    ratio = float(F_av[sel].max() / F_req[sel, j].max())
+                    if ratio < worst[0]:
+                        worst = (ratio, float(t[sel][0]), i)
+        if math.isfinite(worst[0]):
+            detail["cosim_peak_per_cycle"] = {"ratio": worst[0], "t": worst[1], "motor": worst[2]}
+        if ports.lm_stall:
+            detail["stall_fraction"] = {i: float(res[f"{lm_name(i)}.{ports.lm_stall}"].mean()) for i in LIMBS}
+    F_set = static.get("F_at_required")
+    if F_set is None or need <= 0:
+        why = ("the actuator has no steady state at the drive current (thermal runaway)"
+               if static.get("runaway") else "no slider force required along the path")
+        out.append(T.not_evaluated("force_margin", tg.force_margin, "1", why, "lower"))
     else:
-        out.append(T.not_evaluated("force_margin", tg.force_margin, "1",
-                                   "the LinearMotor FMU has no available-force output", "lower"))
+        from ligafab.fmus import motor as lm_api
+        r_f, _ = lm_api.wedge_ratios(float(design.motor.tooth_angle), float(design.motor.friction))
+        avail = 2.0 * r_f * max(F_set, 0.0)
+        detail.update(available_slider_force=avail, required_slider_force=need,
+                      set_force_at_root=F_set, wedge_ratio=r_f)
+        out.append(T.lower(
+            "force_margin", tg.force_margin, avail / need, "1",
+            f"available slider force {T.fmt(avail, 'N')} (a seated set at the tooth root, "
+            f"{T.fmt(static['required_deflection'], 'm')} deflection, through the wedge) over the "
+            f"largest required {T.fmt(need, 'N')}: margin",
+            f"(limb {j_need + 1} at t = {t[n_need]:.3g} s)",
+            "the motor cannot push the mechanism along the path: raise the drive current, add pairs "
+            "or lengthen the beams", detail))
     # --- temperature
     T_all = np.column_stack([res[f"{ta_name(i, k)}.T_max"] for i in LIMBS for k in SETS])
     n, c = np.unravel_index(int(np.argmax(T_all)), T_all.shape)
@@ -580,6 +614,38 @@ def cold_start_variant(prep: Prepared, path: Path, stop: float | None = None) ->
     return path
 
 
+DRIVE_SEQUENCE = 2   # four pairs backward only: under front loading the backward motion needs the lock
+CHAIN = 3   # connections from the drive to the mechanism: Jacobi lags Gauss-Seidel by <= 1 step each
+COMPARE_SIGNALS = ["Manipulator.X", "Manipulator.Y", "Manipulator.Z", "Manipulator.F1", "Manipulator.F2",
+                   "Manipulator.F3", "LM_1.x", "LM_2.x", "LM_3.x", "TA_1_2.T_max", "TA_2_1.T_max"]
+
+
+def ecos_comparison(prep: Prepared, path: Path) -> dict:
+    """Run the cold-start variant of the system in Ecos and in ligafab's master (Gauss-Seidel
+    and Jacobi) and compare: the largest difference per signal against the largest change of
+    that signal over one communication step (the coupling error scale of the step). Jacobi
+    coupling (Ecos) lags Gauss-Seidel by up to one step per connection along the chain
+    Drive -> ThermalActuator -> LinearMotor -> Manipulator, so the bound is CHAIN = 3 steps."""
+    from .ecos import ecos_version, run_ecos
+    from .master import simulate
+
+    ssp = cold_start_variant(prep, path)
+    ecos = run_ecos(ssp, COMPARE_SIGNALS)
+    gs = simulate(ssp, record=COMPARE_SIGNALS)
+    jac = simulate(ssp, record=COMPARE_SIGNALS, algorithm="jacobi")
+    rows = {}
+    for name in COMPARE_SIGNALS:
+        e, g, j = ecos[name], gs[name], jac[name]
+        rows[name] = {"max_abs_ecos_minus_gauss_seidel": float(np.abs(e - g).max()),
+                      "max_abs_ecos_minus_jacobi": float(np.abs(e - j).max()),
+                      "max_change_per_step": float(np.abs(np.diff(g)).max()),
+                      "scale": float(np.abs(g).max())}
+    ok = all(r["max_abs_ecos_minus_gauss_seidel"] <= CHAIN * r["max_change_per_step"] + 1e-9 * r["scale"]
+             for r in rows.values())
+    return {"ssp": path.name, "ecos": ecos_version(), "stop_time": float(ecos.time[-1]),
+            "step_size": prep.step, "within_coupling_error": bool(ok), "signals": rows}
+
+
 def _run_in(stage: Stage, work: Path, step, progress, fmu_overrides, ecos, log, t_start) -> dict:
     from . import report as R
     from .master import Master
@@ -645,6 +711,10 @@ def _run_in(stage: Stage, work: Path, step, progress, fmu_overrides, ecos, log, 
     plots["platform path"] = R.plot_path(Q, Q_cmd, design.trajectory.waypoints, work / "path.png")
     plots["workspace"] = R.plot_workspace(ws.points, pts, reach, work / "workspace.png", ws.pi)
 
+    comparison = None
+    if ecos:
+        comparison = ecos_comparison(prep, work / "system-cold-start.ssp")
+        write_text(work / "ecos.json", json.dumps(_round(comparison), indent=1, sort_keys=True) + "\n")
     prov = provenance(stage, fmu_paths, ssp_path, work)
     report = {
         "format": REPORT_FORMAT,
@@ -663,6 +733,8 @@ def _run_in(stage: Stage, work: Path, step, progress, fmu_overrides, ecos, log, 
         "notes": stage.notes,
         "provenance": prov,
     }
+    if comparison is not None:
+        report["ecos_comparison"] = comparison
     report = _round(report)
     write_text(work / "report.json", json.dumps(report, indent=1, sort_keys=True) + "\n")
     write_text(work / "report.html", R.html_report(report, plots, stage.die_preview))
@@ -730,25 +802,25 @@ def motor_parameters(design, af, mech, limits, P_start, static: dict) -> dict[st
 
 
 def drive_params(design, af, static: dict) -> None:
-    """Drive parameters that come from the actuator analysis.
-
-    The drive runs the triangular Joule-power law (exponent 2): a V-beam's free displacement
-    grows about as I^2, so the yoke then moves about linearly in time. I_c is the current at
-    which a set first touches the slider: with sets 1/3 half a tooth from the seated sets 2/4
-    (figs 5.3-5.4) that contact is on the flank, half a tooth deep, so the free displacement is
-    engagement gap + tooth / (2 tan theta). I_m is the design's drive current (the static check
-    says whether it reaches the tooth root under the load). The ideal case of eqs 5.1-5.7 needs
-    (I_c / I_m)^2 <= 1/2; I_c is capped just below that."""
+    """Drive parameters that come from the actuator analysis (ligafab.fmus.drive
+    levels_for_actuator on the steady ThermalActuator characteristic): I_c, the current at
+    which the incoming set carries the largest path load at first contact half way down a flank
+    (eq 3.25); the drive's I_m is the design's drive current (static_actuator says whether it
+    reaches the tooth root under that load). The signal law is triangular Joule power
+    (exponent 2): a V-beam's free displacement grows about as I^2."""
     I_m = float(design.actuator.drive_current)
-    I_flank = static.get("flank_contact_current")
+    I_c = static.get("drive_I_c")
+    if I_c is None:
+        raise LigafabError(f"{design.name}: no drive levels for this actuator: "
+                           f"{static.get('drive_levels_message', 'no steady characteristic')}")
     cap = math.sqrt(IC_CAP) * I_m
-    if I_flank is None or I_flank > cap:
-        src = ("derived: capped at I_m sqrt(0.4975) (eqs 5.5-5.7 need (I_c/I_m)^2 <= 1/2); flank contact "
-               "needs " + (f"{I_flank:.3g} A" if I_flank else "more than I_m"))
+    src = "derived: levels_for_actuator (load carried at first flank contact, eq 3.25)"
+    if I_c > cap:
+        src = (f"derived: capped at I_m sqrt(0.4975) (eqs 5.5-5.7 need (I_c/I_m)^2 <= 1/2); carrying the "
+               f"load at first contact needs {I_c:.3g} A")
         I_c = cap
-    else:
-        src = "derived: steady d_free(I_c) = engagement gap + tooth / (2 tan theta)"
-        I_c = I_flank
     af.set("Drive", "I_c", float(I_c), "A", src, "current at first contact (the thesis's Vc)")
     af.set("Drive", "exponent", 2.0, "1", "verify: triangular Joule power (d_free ~ I^2)",
            "signal law I = I_m L^(1/2)")
+    af.set("Drive", "sequence", DRIVE_SEQUENCE, "1", "verify: ch. 5.2.1 (lock motion backward)",
+           "forward with sets 1-2, backward with all four: the forward sets lock against the load")

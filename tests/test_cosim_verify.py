@@ -118,12 +118,15 @@ def test_ecos_agrees_with_the_master_within_the_coupling_error(tmp_path):
     for name in sig:
         e, g, j = ecos[name], gs[name], jac[name]
         scale = np.abs(g).max()
-        # Ecos couples like our Jacobi mode (inputs from the previous communication point)
-        assert np.abs(e - j).max() <= 1e-3 * scale, name
-        # and differs from our Gauss-Seidel by the coupling error of one step: at most the
-        # largest change of the signal over one communication step
         one_step = np.abs(np.diff(g)).max()
-        assert np.abs(e - g).max() <= 1.5 * one_step + 1e-9 * scale, name
+        # Ecos couples like our Jacobi mode (inputs from the previous communication point);
+        # after each step it also sets the new inputs and reads the outputs again, so a direct
+        # feedthrough output (the platform position is the FK of the slider inputs) is one step
+        # ahead of the value our Jacobi mode records after doStep
+        assert np.abs(e - j).max() <= 1e-9 * scale + (one_step if name.startswith("Manipulator") else 0), name
+        # and differs from our Gauss-Seidel by the coupling error of the step: Jacobi lags by
+        # at most one step per connection along drive -> actuator -> motor -> mechanism
+        assert np.abs(e - g).max() <= verify.CHAIN * one_step + 1e-9 * scale, name
 
 
 def test_killed_run_leaves_the_previous_report(default_run, tmp_path, monkeypatch):

@@ -17,14 +17,14 @@ actuator:
   beam_length: 3000 um        # full anchor-to-anchor length L
   beam_width: 10.1 um         # drawn 0.1 um over the 10 um rule so rotated copies stay >= 10 um (layout)
   beta: 3 deg                 # offset angle (>= 3 deg, ch. 4.1)
-  n_pairs: 2
+  n_pairs: 3                  # verify: was 2; a third pair carries the load at first flank contact (drive levels)
   pair_pitch: 60 um           # centre-to-centre spacing of arrayed V-beams
-  anchor: {length: 200 um, width: 150 um}
+  anchor: {length: 200 um, width: 160 um}   # verify: was 150 um, which holds only two pairs at 60 um pitch
   yoke: {width: 40 um}
   impactor: {length: 150 um, width: 60 um}
   stop_gap: 15 um             # clearance between impactor head and stop
   bond_pad: {size: 150 um}
-  drive_current: 0.40 A       # current at which the impactor reaches the tooth bottom (verify: was 0.30 A, which never reaches it as plated)
+  drive_current: 0.62 A       # verify: was 0.30 A (never reaches the teeth as plated); 0.62 A carries the load at the tooth root and at first flank contact (drive levels), 592 K
 
 # Saw-toothed linear motor (ch. 3.1.2, 3.4, 5.2.1).
 motor:
