@@ -178,3 +178,17 @@ def test_cheap_study_writes_results_and_reproduction(tmp_path):
         ra, rb = a.rows(only=worst["index"])[0], b.rows(only=worst["index"])[0]
     assert again.summary is None
     assert (ra["inputs"], ra["verdict"], ra["margins"]) == (rb["inputs"], rb["verdict"], rb["margins"])
+
+
+def test_cli_bad_study_is_one_line_exit_2_and_runs_nothing(tmp_path):
+    import subprocess
+    import sys
+    path = write(tmp_path, GOOD.replace("std: 0.5 um}", "std: 0 um}", 1))
+    proc = subprocess.run([sys.executable, "-m", "ligafab", "sweep", str(path), "--out",
+                           str(tmp_path / "out"), "--no-progress"], capture_output=True, text=True,
+                          timeout=60)
+    assert proc.returncode == 2
+    assert proc.stderr.strip().splitlines() == [
+        f"ligafab sweep: error: {path}:8: vary.actuator.beam_width.std: std must be > 0, got '0 um' "
+        "(allowed: std > 0)"]
+    assert not (tmp_path / "out").exists()

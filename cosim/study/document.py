@@ -337,14 +337,15 @@ def _varied(doc, path, line, node, design) -> Varied:
         return doc.error(at, f"{where}.{pname}", message, allowed)
 
     if dist in ("normal", "truncated_normal") and not p["std"] > 0:
-        raise bad("std", f"std must be > 0 (got {p['std']:g} SI)", "std > 0")
+        raise bad("std", f"std must be > 0, got {_plain(spec['std'][1])!r}", "std > 0")
     if dist == "uniform" and not p["low"] < p["high"]:
         raise bad("high", "high must exceed low", "low < high")
     if dist == "lognormal":
         if not p["median"] > 0:
             raise bad("median", "median must be > 0", "median > 0")
         if not p["sigma"] > 0:
-            raise bad("sigma", f"sigma must be > 0 (got {p['sigma']:g})", "sigma > 0 (std of the log)")
+            raise bad("sigma", f"sigma must be > 0, got {_plain(spec['sigma'][1])!r}",
+                      "sigma > 0 (std of the log)")
     if dist == "truncated_normal":
         if not p["low"] < p["high"]:
             raise bad("high", "high must exceed low", "low < high")
