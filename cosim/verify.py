@@ -265,6 +265,10 @@ def static_actuator(design, af) -> dict:
                 grid, dfs, fbs, F_path, gap, float(design.motor.tooth_travel),
                 float(design.motor.tooth_angle), float(design.motor.friction), lm_k, 2.0)
             out.update(drive_I_c=float(I_c), drive_I_m_needed=float(I_m_need), path_load=F_path)
+            lock = getattr(dr_api, "lock_contact_current", None)
+            if lock is not None:
+                out["drive_I_c_lock"] = float(lock(grid, dfs, fbs, gap, float(design.motor.tooth_travel),
+                                                   float(design.motor.tooth_angle), lm_k))
         except (ValueError, ImportError) as exc:
             out["drive_I_c"] = None
             out["drive_levels_message"] = str(exc)
@@ -820,6 +824,9 @@ def drive_params(design, af, static: dict) -> None:
                f"load at first contact needs {I_c:.3g} A")
         I_c = cap
     af.set("Drive", "I_c", float(I_c), "A", src, "current at first contact (the thesis's Vc)")
+    if static.get("drive_I_c_lock") is not None:
+        af.set("Drive", "I_c_lock", min(float(static["drive_I_c_lock"]), float(I_c)), "A",
+               "derived: lock_contact_current (no-load first flank contact)", "lock-role contact level")
     af.set("Drive", "exponent", 2.0, "1", "verify: triangular Joule power (d_free ~ I^2)",
            "signal law I = I_m L^(1/2)")
     af.set("Drive", "sequence", DRIVE_SEQUENCE, "1", "verify: ch. 5.2.1 (lock motion backward)",
