@@ -112,14 +112,15 @@ def test_killed_worker_mid_study_every_sample_exactly_once(study, reference, tmp
         if killed or store.count()[0] < 3:
             return
         busy = {addr: keys for addr, keys in client.processing().items() if keys}
-        assert busy, "no task in flight to lose"
+        if not busy:  # between two tasks on both workers: try again after the next result
+            return
         addr = sorted(busy)[0]
         killed["addr"], killed["in_flight"] = addr, list(busy[addr])
         os.kill(pids[addr], signal.SIGKILL)  # the worker process dies with its tasks in flight
 
     try:
         run = run_study(study, tmp_path / "out", client=client, progress=False, on_result=kill_one_worker)
-        assert killed["in_flight"], "the killed worker held tasks"
+        assert killed and killed["in_flight"], "a worker was killed with tasks in flight"
         assert run.stored == study.size and run.skipped == 0
     finally:
         client.close()
