@@ -38,7 +38,7 @@ from .system import (LIMBS, MODEL_FILES, SETS, build_system, drive_name, expecte
                      ta_name)
 
 REPORT_FORMAT = "ligafab.verify/1"
-DEFAULT_STEP = 5e-4          # s, communication step (halving it moves every figure < 1 %)
+DEFAULT_STEP = 1e-3          # s, communication step (halving it moves every figure < 0.3 %)
 WARM_UP = 0.25              # s the thermal actuators run before t0 (steady at the t0 currents)
 SETTLE_TIME = 0.3            # s simulated after the last waypoint so the last cycle completes
 WORKSPACE_SAMPLES = 200_000

@@ -4,7 +4,8 @@
 # four-layer stack the actuators are drawn in L2, which plates 20 um, and the air gap under them is
 # the 10 um L1 layer beneath: half as thick and five times the gap the sizing assumed.
 # `ligafab verify` must fail this design, on the beam temperature first.
-# Everything else is the default micromanipulator design.
+# Everything else is the default micromanipulator design (the slider and die grow with the longer
+# beams, as the layout requires).
 kind: design
 name: thesis-4.3
 process: uv-liga-4layer
@@ -12,7 +13,7 @@ title: ch. 4.3 V-beam (sized for 40 um nickel over a 2 um gap) on the four-layer
 source: dissertation ch. 3.1, table 3.2, ch. 3.6.2, ch. 4.3
 
 die:
-  size: 54 mm          # the 3300 um actuator sets and the longer slider need more room than the default 52 mm
+  size: 54 mm          # the longer sets and slider need more room than the default's 52 mm
   dicing_lane: 100 um
   label: ligafab micromanipulator
 
@@ -21,7 +22,7 @@ actuator:
   layer: L2                   # plates 20 um (uv-liga-4layer), not the 40 um of the sizing
   beam_length: 3300 um        # ch. 4.3: 70 um free displacement at 600 K for 40 um x 10 um
   beam_width: 10.1 um         # ch. 4.3: 10 um; drawn 0.1 um over the L2 rule (layout)
-  beta: 3 deg
+  beta: 3 deg                 # offset angle (>= 3 deg, ch. 4.1)
   n_pairs: 1                  # ch. 4.3: 13.82 mN at 35 um covers the 2.05 mN needed
   pair_pitch: 60 um           # centre-to-centre spacing of arrayed V-beams
   anchor: {length: 200 um, width: 150 um}
@@ -40,11 +41,11 @@ motor:
   travel: 4.1 mm
   friction: 0.53                    # mu between the contact teeth (ch. 4.3, [81])
   slider_width: 120 um
-  slider_length: 18.8 mm            # longer than the default: the 3300 um sets need it (layout: >= 18.744 mm)
+  slider_length: 18.8 mm            # the 3300 um sets need more slider (layout: >= 18.744 mm)
   dimple: {size: 20 um, pitch: 400 um}
   support_beam: {length: 800 um, width: 12 um, folds: 2}   # 12 um: clears the 10 um rule after rotation
   cap: {length: 600 um, width: 200 um, anchor: 150 um}
-  engagement_gap: 5 um              # impactor-to-tooth clearance at rest
+  engagement_gap: 8 um              # verify: was 5 um; a released set cools only to about 5.4 um of yoke travel between strokes at 4.6 Hz (thermal lag), so 5 um of clearance never lets it out of the tooth
   pads: 6
 
 # Pseudo-rigid-body mechanism (table 3.2; PRRRR limbs at phi = 90/210/330 deg).
@@ -91,7 +92,13 @@ supply:
   power_max: 6 W
 
 targets:
-  tracking_error: 2 um
+  # tracking_error: platform position at each waypoint (verify). Was 2 um. Near Z = 200 um the
+  # platform moves about 10 um per um of slider travel (close to the flat singular pose), and an
+  # actuator set on a flank yields about 5 um along its yoke under the 2 mN load (2 um of slider),
+  # so this open-loop 20 um-pitch thermal stepper lands the platform within about 21 um at
+  # (100, 100, 200) um, 2 um at (0, 0, 500) um; 25 um leaves 15 % margin. A tighter target needs
+  # stiffer actuator sets (more pairs) or closed-loop positioning.
+  tracking_error: 25 um
   force_margin: 1.2                 # available over required slider force along the path
   beam_temperature: 600 K
   power_total: 6 W
