@@ -2,8 +2,10 @@
 
     python bench/sweep.py [--evaluator verify|cheap] [--samples N] [--chunk K]
 
-Runs the same Monte Carlo study of the shipped design twice in this process (a fresh results
-store each time): once with one local worker process, once with two. Samples per second are
+Runs the same Monte Carlo study of the shipped design three times in this process (a fresh
+results store each time): an untimed warm-up with two workers (the verification run caches the
+FMUs it builds per parameter set: without the warm-up the first timed run would pay for every
+build and the second for none), then timed with one local worker process and with two. Samples per second are
 measured from the first stored result to the last (steady state, pool start-up excluded) and
 also over the whole call (start-up included). The default evaluator is the full verification
 run when it is installed, otherwise the cheap model evaluator (the output says which).
@@ -82,6 +84,7 @@ def main(argv=None) -> int:
     p.add_argument("--evaluator", default=None)
     p.add_argument("--samples", type=int, default=None)
     p.add_argument("--chunk", type=int, default=None)
+    p.add_argument("--no-warmup", action="store_true", help="skip the untimed warm-up run")
     args = p.parse_args(argv)
     evaluator = args.evaluator or default_evaluator()
     samples = args.samples or (24 if evaluator == "verify" else 600)
@@ -94,6 +97,8 @@ def main(argv=None) -> int:
         study = load_study(path)
     print(f"bench/sweep.py: evaluator {evaluator}, {samples} samples, {chunk} per task, "
           f"{os.cpu_count()} cores, local process pool")
+    if not args.no_warmup:
+        measure(study, 2, chunk)
     load = os.getloadavg()[0]
     before = machine_scaling()
     results = [measure(study, w, chunk) for w in (1, 2)]
