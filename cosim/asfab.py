@@ -229,9 +229,20 @@ class _Stack:
         return total, src
 
 
+# the read-back resolves the 1 nm database unit: lengths to a few nm, angles to ~1e-6 rad over
+# the arm of a V-beam; within that the drawn value IS the design value (no spurious deviations,
+# e.g. beta = 2.99999 deg tripping the model's "below 3 deg" warning)
+READ_BACK_TOL = {"beta": 2e-6, "tooth_angle": 2e-6, "n_pairs": 0.0}
+READ_BACK_TOL_LENGTH = 5e-9
+
+
 def _geom(geometry: Mapping | None, key: str, design_value: float) -> tuple[float, str]:
     if geometry is not None and key in geometry and geometry[key] is not None:
-        return float(geometry[key]), "masks: read-back"
+        drawn = float(geometry[key])
+        tol = READ_BACK_TOL.get(key, READ_BACK_TOL_LENGTH)
+        if abs(drawn - float(design_value)) <= tol:
+            return float(design_value), "masks: read-back (= design within the drawing grid)"
+        return drawn, "masks: read-back"
     return float(design_value), "design"
 
 

@@ -459,6 +459,17 @@ def evaluate_targets(design, res, ports, static: dict, ws, pts, reach, af, stop_
     return out
 
 
+def _group_warnings(messages: list[str]) -> list[str]:
+    """'TA_1_1: msg' x 12 -> 'msg (TA_1_1, TA_1_2, ...)': one line per distinct message."""
+    by_msg: dict[str, list[str]] = {}
+    for m in messages:
+        inst, _, text = m.partition(": ")
+        by_msg.setdefault(text or m, [])
+        if inst not in by_msg[text or m]:
+            by_msg[text or m].append(inst)
+    return [f"{text} ({', '.join(sorted(insts))})" for text, insts in sorted(by_msg.items())][:50]
+
+
 def _pt(p) -> str:
     return "(" + ", ".join(f"{v * 1e6:.4g}" for v in p) + ") um"
 
@@ -732,7 +743,7 @@ def _run_in(stage: Stage, work: Path, step, progress, fmu_overrides, ecos, log, 
         "simulation": {"master": "ligafab fixed-step (FMPy)", "coupling": res.algorithm,
                        "step_size": h, "stop_time": stop, "steps": res.steps,
                        "components": len(system.components), "connections": len(system.connections),
-                       "fmu_warnings": sorted(set(res.warnings))[:50]},
+                       "fmu_warnings": _group_warnings(res.warnings)},
         "workspace": {"pi": ws.pi, "samples": ws.n, "inside": ws.n_in, "seed": WORKSPACE_SEED},
         "notes": stage.notes,
         "provenance": prov,
