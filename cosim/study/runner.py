@@ -61,17 +61,20 @@ def run_study(study: Study, out, *, scheduler: str | None = None, client=None, w
         own_client = None
         if scheduler and client is None:
             client = own_client = connect(scheduler)  # raises at once if unreachable
-        bar = _progress(study, store, len(wanted), skipped, progress)
+        counts = list(store.count())  # [stored, failing], kept in memory: O(1) per sample
+        bar = _progress(study, counts, len(wanted), skipped, progress)
         stored = 0
 
         def store_result(result):
             nonlocal stored
             if store.put(result):
                 stored += 1
+                counts[0] += 1
+                counts[1] += result["verdict"] != "pass"
                 if bar is not None:
-                    total, failing = store.count()
                     bar.update(1)
-                    bar.set_postfix_str(f"failing {failing}, remaining {study.size - total}", refresh=False)
+                    bar.set_postfix_str(f"failing {counts[1]}, remaining {study.size - counts[0]}",
+                                        refresh=False)
                 if on_result is not None:
                     on_result(result, store)
 
@@ -96,11 +99,12 @@ def run_study(study: Study, out, *, scheduler: str | None = None, client=None, w
         store.close()
 
 
-def _progress(study, store, total, initial, enabled):
+def _progress(study, counts, total, initial, enabled):
+    """tqdm bar: samples done of those asked for, with failing and remaining in the study."""
     if not enabled:
         return None
     from tqdm import tqdm
-    n, failing = store.count()
+    n, failing = counts
     bar = tqdm(total=total, initial=initial, desc=study.name, unit="sample", dynamic_ncols=True)
     bar.set_postfix_str(f"failing {failing}, remaining {study.size - n}", refresh=False)
     return bar
