@@ -403,16 +403,23 @@ def declared_parameters() -> dict[str, set[str]]:
 
 
 def as_fabricated_parameters(design: Any, plan: Any = None, geometry: Mapping | None = None,
-                             process: Any = None, declared_only: bool = True
-                             ) -> dict[str, dict[str, Any]]:
+                             process: Any = None, declared_only: bool = True,
+                             system_values: bool = True) -> dict[str, dict[str, Any]]:
     """{"ThermalActuator": {var: value}, "LinearMotor": {...}, "Manipulator": {...}, "Drive": {...}}.
 
     The values are SI floats (ints for counts); `as_fabricated()` gives the same values together
     with their sources. Used by `ligafab fmus` for the FMUs' parameter start values. With
     `declared_only` (default) each model's dict holds only the parameters its variables.yaml
-    declares (a model without a variables.yaml yet keeps every value).
+    declares (a model without a variables.yaml yet keeps every value). With `system_values`
+    (default) the values the verification system derives are included too: the LinearMotor's
+    start position, stops and unpowered stiffness (limb 1), the Drive's I_c, I_c_lock, signal law
+    and sequence, so the FMUs of `ligafab fmus` run as they do in `ligafab verify`.
     """
     af = as_fabricated(design, plan=plan, geometry=geometry, process=process)
+    if system_values:
+        # the motors' start/stops and the drive levels the verification system uses (limb 1)
+        from .verify import derive_system_values
+        derive_system_values(design, af)
     if declared_only:
         af = af.restrict(declared_parameters())
     return af.parameters

@@ -565,14 +565,7 @@ def prepare(stage: Stage, work: Path, step: float | None = None,
     stage.timings["plan"] = time.perf_counter() - tic
     af = asfab_mod.as_fabricated(design, plan=stage.plan, geometry=stage.geometry)
     declared = asfab_mod.declared_parameters()
-    mech = mechanism_of(af.parameters["Manipulator"])
-    limits = limits_of(af.parameters["Manipulator"])
-    P_start = slider_start(design, mech)
-    static = static_actuator(design, af)
-    motor_params = motor_parameters(design, af, mech, limits, P_start, static)
-    for k, (v, unit, src, note) in motor_params[lm_name(1)].items():
-        af.set("LinearMotor", k, v, unit, src, note + (" (limb 1; per limb in the .ssv)" if k == "x0" else ""))
-    drive_params(design, af, static)
+    mech, limits, P_start, static, motor_params = derive_system_values(design, af)
     af = af.restrict(declared)
     stage.af = af
 
@@ -790,6 +783,22 @@ def provenance(stage: Stage, fmu_paths: dict, ssp_path: Path, work: Path) -> dic
 
 
 # --------------------------------------------------------------- motor and drive parameters
+
+def derive_system_values(design, af):
+    """Add to `af` what the system needs beyond the drawn and plated geometry: the linear
+    motors' start and stops (limb 1's in the table, every limb's in the returned dict), the
+    unpowered stiffness, and the drive levels from the steady actuator characteristic.
+    Returns (mechanism, limits, P_start, static actuator figures, per-limb motor values)."""
+    mech = mechanism_of(af.parameters["Manipulator"])
+    limits = limits_of(af.parameters["Manipulator"])
+    P_start = slider_start(design, mech)
+    static = static_actuator(design, af)
+    motor_params = motor_parameters(design, af, mech, limits, P_start, static)
+    for k, (v, unit, src, note) in motor_params[lm_name(1)].items():
+        af.set("LinearMotor", k, v, unit, src, note + (" (limb 1; per limb in the .ssv)" if k == "x0" else ""))
+    drive_params(design, af, static)
+    return mech, limits, P_start, static, motor_params
+
 
 def motor_parameters(design, af, mech, limits, P_start, static: dict) -> dict[str, dict[str, tuple]]:
     """LinearMotor parameters per limb: {LM_i: {name: (value, unit, source, note)}}.

@@ -122,8 +122,9 @@ def test_ecos_agrees_with_the_master_within_the_coupling_error(tmp_path):
         # Ecos couples like our Jacobi mode (inputs from the previous communication point);
         # after each step it also sets the new inputs and reads the outputs again, so a direct
         # feedthrough output (the platform position is the FK of the slider inputs) is one step
-        # ahead of the value our Jacobi mode records after doStep
-        assert np.abs(e - j).max() <= 1e-9 * scale + (one_step if name.startswith("Manipulator") else 0), name
+        # ahead of the value our Jacobi mode records after doStep (the forces also carry the
+        # velocity estimate from that input history: allow two steps' change)
+        assert np.abs(e - j).max() <= 1e-9 * scale + (2 * one_step if name.startswith("Manipulator") else 0), name
         # and differs from our Gauss-Seidel by the coupling error of the step: Jacobi lags by
         # at most one step per connection along drive -> actuator -> motor -> mechanism
         assert np.abs(e - g).max() <= verify.CHAIN * one_step + 1e-9 * scale, name
