@@ -497,8 +497,10 @@ def _thermal_hint(static: dict, af, design) -> str:
 
 def run(design_path: str | Path | None = None, out_dir: str | Path | None = None,
         step: float | None = None, progress: bool = True, fmu_overrides: dict | None = None,
-        ecos: bool = False, log=print) -> dict:
-    """Verify one design; returns the report (also written to out_dir/report.json)."""
+        ecos: bool = False, log=print, outputs: bool = True) -> dict:
+    """Verify one design; returns the report (also written to out_dir/report.json).
+
+    outputs=False writes report.json and system.ssp only (no traces, plots, HTML: for studies)."""
     from ligafab.process import recipes
 
     t_start = time.perf_counter()
@@ -512,7 +514,7 @@ def run(design_path: str | Path | None = None, out_dir: str | Path | None = None
     out.parent.mkdir(parents=True, exist_ok=True)
     work = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=out.parent))
     try:
-        report = _run_in(stage, work, step, progress, fmu_overrides or {}, ecos, log, t_start)
+        report = _run_in(stage, work, step, progress, fmu_overrides or {}, ecos, log, t_start, outputs)
         _swap_in(work, out)
     except BaseException:
         shutil.rmtree(work, ignore_errors=True)
@@ -654,7 +656,8 @@ def ecos_comparison(prep: Prepared, path: Path) -> dict:
             "step_size": prep.step, "within_coupling_error": bool(ok), "signals": rows}
 
 
-def _run_in(stage: Stage, work: Path, step, progress, fmu_overrides, ecos, log, t_start) -> dict:
+def _run_in(stage: Stage, work: Path, step, progress, fmu_overrides, ecos, log, t_start,
+            outputs: bool = True) -> dict:
     from . import report as R
     from .master import Master
 
@@ -699,25 +702,26 @@ def _run_in(stage: Stage, work: Path, step, progress, fmu_overrides, ecos, log, 
     # --- outputs
     tic = time.perf_counter()
     from ligafab.atomic import write_text
-    write_text(work / "traces.csv", R.traces_csv(res.names, res.time, res.values))
     plots = {}
-    F_req = np.column_stack([res[f"Manipulator.{ports.mp_F[i]}"] for i in LIMBS])
-    F_av = (np.column_stack([res[f"{lm_name(i)}.{ports.lm_F_avail}"] for i in LIMBS])
-            if ports.lm_F_avail else None)
-    plots["forces"] = R.plot_forces(res.time, F_req, F_av, work / "forces.png", design.targets.force_margin)
-    plots["temperatures"] = R.plot_temperatures(
-        res.time, {f"{i}.{k}": res[f"{ta_name(i, k)}.T_max"] for i in LIMBS for k in SETS},
-        design.targets.beam_temperature, work / "temperatures.png")
-    xs = np.column_stack([res[f"{lm_name(i)}.{ports.lm_x}"] for i in LIMBS])
-    x_cmd = None
-    if all(ports.drive_x_cmd.get(i) for i in LIMBS):
-        x_cmd = np.column_stack([res[f"{drive_name(i)}.{ports.drive_x_cmd[i]}"] for i in LIMBS])
-    plots["sliders"] = R.plot_sliders(res.time, xs, x_cmd, work / "sliders.png")
-    Q = np.column_stack([res["Manipulator.X"], res["Manipulator.Y"], res["Manipulator.Z"]])
-    Q_cmd = (np.column_stack([res[f"{drive_name(1)}.{n}"] for n in ports.drive_Q_cmd])
-             if ports.drive_Q_cmd else None)
-    plots["platform path"] = R.plot_path(Q, Q_cmd, design.trajectory.waypoints, work / "path.png")
-    plots["workspace"] = R.plot_workspace(ws.points, pts, reach, work / "workspace.png", ws.pi)
+    if outputs:
+        write_text(work / "traces.csv", R.traces_csv(res.names, res.time, res.values))
+        F_req = np.column_stack([res[f"Manipulator.{ports.mp_F[i]}"] for i in LIMBS])
+        F_av = (np.column_stack([res[f"{lm_name(i)}.{ports.lm_F_avail}"] for i in LIMBS])
+                if ports.lm_F_avail else None)
+        plots["forces"] = R.plot_forces(res.time, F_req, F_av, work / "forces.png", design.targets.force_margin)
+        plots["temperatures"] = R.plot_temperatures(
+            res.time, {f"{i}.{k}": res[f"{ta_name(i, k)}.T_max"] for i in LIMBS for k in SETS},
+            design.targets.beam_temperature, work / "temperatures.png")
+        xs = np.column_stack([res[f"{lm_name(i)}.{ports.lm_x}"] for i in LIMBS])
+        x_cmd = None
+        if all(ports.drive_x_cmd.get(i) for i in LIMBS):
+            x_cmd = np.column_stack([res[f"{drive_name(i)}.{ports.drive_x_cmd[i]}"] for i in LIMBS])
+        plots["sliders"] = R.plot_sliders(res.time, xs, x_cmd, work / "sliders.png")
+        Q = np.column_stack([res["Manipulator.X"], res["Manipulator.Y"], res["Manipulator.Z"]])
+        Q_cmd = (np.column_stack([res[f"{drive_name(1)}.{n}"] for n in ports.drive_Q_cmd])
+                 if ports.drive_Q_cmd else None)
+        plots["platform path"] = R.plot_path(Q, Q_cmd, design.trajectory.waypoints, work / "path.png")
+        plots["workspace"] = R.plot_workspace(ws.points, pts, reach, work / "workspace.png", ws.pi)
 
     comparison = None
     if ecos:
@@ -745,7 +749,8 @@ def _run_in(stage: Stage, work: Path, step, progress, fmu_overrides, ecos, log, 
         report["ecos_comparison"] = comparison
     report = _round(report)
     write_text(work / "report.json", json.dumps(report, indent=1, sort_keys=True) + "\n")
-    write_text(work / "report.html", R.html_report(report, plots, stage.die_preview))
+    if outputs:
+        write_text(work / "report.html", R.html_report(report, plots, stage.die_preview))
     stage.timings["report"] = time.perf_counter() - tic
     stage.timings["total"] = time.perf_counter() - t_start
     report["_timings"] = dict(stage.timings)
