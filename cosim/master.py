@@ -343,7 +343,7 @@ class Master:
                 idx = np.array(order, dtype=np.intp)
                 vr_arr = (ctypes.c_uint * len(vrs))(*vrs)
                 keep += [stage, vr_arr]
-                ops.append((np.take, (bus_np, idx, None, stage_np), False))
+                ops.append((bus_np.take, (idx, None, stage_np), False))
                 if moved:
                     tail = stage_np[len(plain):]
                     fac = np.array([c.factor for _, _, c in moved])
@@ -387,7 +387,7 @@ class Master:
                     keep += [box, vr_arr]
                     g.append((fget, (comp, vr_arr, ctypes.c_size_t(len(group)), box), True))
                     pos = np.array([bus_index[(inst.name, v.name)] for v in group], dtype=np.intp)
-                    g.append((np.put, (bus_np, pos, np.ctypeslib.as_array(box)), False))
+                    g.append((bus_np.put, (pos, np.ctypeslib.as_array(box)), False))
             gets[inst.name] = g
 
         order = [inst.name for inst in self.instances]
