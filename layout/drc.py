@@ -150,11 +150,30 @@ def _edge_um(e, dbu):
     return (e.p1.x * dbu, e.p1.y * dbu, e.p2.x * dbu, e.p2.y * dbu)
 
 
+def _seg_dist(a, b) -> float:
+    """Smallest distance between two segments (x1, y1, x2, y2); klayout reports 0 for the
+    point-like edge pairs that 1 nm snapping leaves at corners drawn exactly at the rule."""
+    def pt_seg(px, py, s):
+        x1, y1, x2, y2 = s
+        dx, dy = x2 - x1, y2 - y1
+        L2 = dx * dx + dy * dy
+        t = 0.0 if L2 == 0 else max(0.0, min(1.0, ((px - x1) * dx + (py - y1) * dy) / L2))
+        return math.hypot(px - x1 - t * dx, py - y1 - t * dy)
+    def side(px, py, s):
+        return (s[2] - s[0]) * (py - s[1]) - (s[3] - s[1]) * (px - s[0])
+    if side(a[0], a[1], b) * side(a[2], a[3], b) < 0 and side(b[0], b[1], a) * side(b[2], b[3], a) < 0:
+        return 0.0                                    # the edges cross
+    return min(pt_seg(a[0], a[1], b), pt_seg(a[2], a[3], b), pt_seg(b[0], b[1], a),
+               pt_seg(b[2], b[3], a))
+
+
 def _from_pairs(pairs, check, layer, limit, dbu, detail="") -> list:
     out = []
     for ep in pairs.each():
         b = ep.bbox()
         d = ep.distance() * dbu
+        if d == 0.0:   # touching, crossing, or point-like edges: measure the segments
+            d = _seg_dist(_edge_um(ep.first, dbu), _edge_um(ep.second, dbu))
         out.append(Violation(check, layer, b.center().x * dbu, b.center().y * dbu,
                              (b.left * dbu, b.bottom * dbu, b.right * dbu, b.top * dbu),
                              d, limit, "um", detail, (_edge_um(ep.first, dbu), _edge_um(ep.second, dbu))))

@@ -19,7 +19,7 @@ waivers:
     cell: ENGAGE
     at_least: 4.99 um
     reason: >-
-      Impactor-to-slider rest clearance (motor.engagement_gap = 5 um) is set by the actuator
-      model: with 10.5 um the contact current rises so that the 0.30 A drive no longer reaches
-      2 I_c (eqs 5.5-5.7). The 5 um AZ9245 wall between impactor and slider teeth (22 um mold,
-      aspect ratio 4.4) needs process sign-off; the check still fires below 4.99 um.
+      Impactor-to-slider rest clearance (motor.engagement_gap) is set by the actuator model
+      (first flank contact, release between strokes) and may be under the 10 um L2 minimum
+      space; the AZ9245 wall between impactor and slider teeth (22 um mold) needs process
+      sign-off. Markers under 4.99 um are not waived.

@@ -60,6 +60,6 @@ def test_density_map_adds_up_to_the_open_area(default_set):
     _, manifest = default_set
     for m in manifest["masks"]:
         d = m["density"]
-        total = float(np.sum(d["map"])) * d["tile_m"] ** 2          # 52 mm die: whole 1 mm tiles
+        total = float(np.sum(d["map"])) * d["tile_m"] ** 2          # whole 1 mm tiles on this die
         assert total == pytest.approx(m["open_area_m2"], rel=1e-3)
         assert d["mean"] * manifest["die_size_m"] ** 2 == pytest.approx(m["open_area_m2"], rel=1e-5)

@@ -1,6 +1,7 @@
 """DRC with klayout.db: every planted violation is found at its coordinates; waivers are data."""
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -126,17 +127,11 @@ def test_trapezoid_variant_8_2_mm_is_clean_and_reads_back(tmp_path):
     from ligafab.layout import masks
     from ligafab.layout.measure import measure
     from ligafab.process.recipes import default_design_path, load_design
-    text = default_design_path().read_text()
-    for old, new in (("tooth_profile: right-triangle ", "tooth_profile: isosceles-trapezoid "),
-                     ("  travel: 4.1 mm", "  travel: 8.2 mm"),
-                     ("  slider_length: 17.9 mm", "  slider_length: 21.1 mm"),
-                     ("  size: 52 mm", "  size: 62 mm")):
-        assert old in text
-        text = text.replace(old, new)
-    path = tmp_path / "designs" / "tz.yaml"
-    path.parent.mkdir()
-    path.write_text(text)
-    design = load_design(path)
+    design = load_design(default_design_path())
+    motor = dataclasses.replace(design.motor, tooth_profile="isosceles-trapezoid", travel=8.2e-3,
+                                slider_length=24e-3)
+    design = dataclasses.replace(design, motor=motor,
+                                 die=dataclasses.replace(design.die, size=70e-3))
     dev, top = masks.build(design)
     gds = tmp_path / "tz.gds"
     writer.write_gds(writer.to_library(top, masks.layer_map(dev)), gds)
@@ -147,3 +142,19 @@ def test_trapezoid_variant_8_2_mm_is_clean_and_reads_back(tmp_path):
     assert m["tooth_angle"] == pytest.approx(math.radians(30), abs=1e-4)
     # both faces of every trapezoid tooth slope: twice the faces of the right-triangle slider
     assert m["n_teeth_faces"] % 2 == 0
+
+
+def test_engagement_gap_exactly_at_the_rule_is_measured_not_zero(tmp_path):
+    """A 10.000 um gap turns into 9.9996 um point-like markers after rotation: they are measured
+    (not reported as 0) and fall under the engagement-gap waiver."""
+    from ligafab.layout import masks
+    from ligafab.process.recipes import default_design_path, load_design
+    design = load_design(default_design_path())
+    design = dataclasses.replace(design, motor=dataclasses.replace(design.motor,
+                                                                   engagement_gap=10e-6))
+    dev, top = masks.build(design)
+    gds = tmp_path / "g.gds"
+    writer.write_gds(writer.to_library(top, masks.layer_map(dev)), gds)
+    res = drc.check(gds, dev)
+    assert res.clean
+    assert res.waived and all(9.99 < v.value <= 10.0 for v in res.waived)

@@ -1,52 +1,70 @@
 """Designs that cannot be drawn stop with InputError naming the field and the limit."""
 from __future__ import annotations
 
+import dataclasses
+import math
+import re
+
 import pytest
 
 from ligafab.errors import InputError
 from ligafab.layout import masks
 from ligafab.process.recipes import default_design_path, load_design
 
-TEXT = default_design_path().read_text()
+UM = 1e-6
 
 
-def _design(tmp_path, old, new):
-    assert old in TEXT, old
-    path = tmp_path / "designs" / "d.yaml"
-    path.parent.mkdir(exist_ok=True)
-    path.write_text(TEXT.replace(old, new))
-    return load_design(path)
+def modify(record, dotted: str, value):
+    """Copy of a frozen design record with one nested field replaced."""
+    head, _, rest = dotted.partition(".")
+    if not rest:
+        return dataclasses.replace(record, **{head: value})
+    return dataclasses.replace(record, **{head: modify(getattr(record, head), rest, value)})
 
 
 CASES = [
-    # beam wider than its pitch allows (60 um pitch, 10 um space)
-    ("  beam_width: 10.1 um", "  beam_width: 55 um", "actuator.beam_width", "pair_pitch"),
-    # a feature under the minimum width (10 um + drawing margin)
-    ("  beam_width: 10.1 um", "  beam_width: 10 um", "actuator.beam_width", "10.01 um"),
-    ("width: 11.4 um", "width: 8 um", "mechanism.joints.in_plane.width", "10.01 um"),
-    ("  tip_flat: 12 um", "  tip_flat: 0 um", "motor.tip_flat", "minimum width"),
-    # teeth that overlap: deeper than the slider can carry on both edges
-    ("  tooth_angle: 30 deg", "  tooth_angle: 12 deg", "motor.slider_width", "tooth depth"),
-    ("  tooth_travel: 20 um", "  tooth_travel: 0.001 um", "motor.tooth_travel", "> 0"),
-    # limbs that collide, and a die too small for the arms
-    ("  phi: [90 deg, 210 deg, 330 deg]", "  phi: [90 deg, 120 deg, 330 deg]", "mechanism.phi",
+    # beam wider than its pitch allows (pitch minus the 10 um space)
+    ("actuator.beam_width", 55 * UM, "actuator.beam_width", "pair_pitch"),
+    # features under the minimum width (10 um + drawing margin)
+    ("actuator.beam_width", 10 * UM, "actuator.beam_width", "10.01 um"),
+    ("mechanism.joints.in_plane.width", 8 * UM, "mechanism.joints.in_plane.width", "10.01 um"),
+    ("motor.tip_flat", 0.0, "motor.tip_flat", "minimum width"),
+    # teeth that overlap: too deep for the slider to carry on both edges, or no travel at all
+    ("motor.tooth_angle", math.radians(12), "motor.slider_width", "tooth depth"),
+    ("motor.tooth_travel", 0.001 * UM, "motor.tooth_travel", "> 0"),
+    ("motor.engagement_gap", 0.0, "motor.engagement_gap", ">= 1 um"),
+    # limbs that collide, a die too small for the arms, a slider too short for the sets
+    ("mechanism.phi", (math.pi / 2, math.radians(120), math.radians(330)), "mechanism.phi",
      "clearance"),
-    ("  size: 52 mm", "  size: 24 mm", "die.size", "mm"),
-    ("  slider_length: 17.9 mm", "  slider_length: 5.5 mm", "motor.slider_length", "um"),
-    ("spacing: 60 um}", "spacing: 15 um}", "mechanism.joints.in_plane.spacing", "min_space"),
-    ("  anchor: {length: 200 um, width: 150 um}", "  anchor: {length: 200 um, width: 60 um}",
-     "actuator.anchor.width", ">="),
+    ("die.size", 24e-3, "die.size", "mm"),
+    ("motor.slider_length", 5.5e-3, "motor.slider_length", "um"),
+    ("mechanism.joints.in_plane.spacing", 15 * UM, "mechanism.joints.in_plane.spacing",
+     "min_space"),
+    ("actuator.anchor.width", 60 * UM, "actuator.anchor.width", ">="),
+    ("motor.pads", 16, "motor.pads", "6"),
 ]
 
 
-@pytest.mark.parametrize("old,new,field,limit", CASES, ids=[c[2] + ":" + c[1].strip() for c in CASES])
-def test_undrawable_design_names_field_and_limit(tmp_path, old, new, field, limit):
-    design = _design(tmp_path, old, new)
+@pytest.mark.parametrize("path,value,field,limit", CASES, ids=[f"{c[0]}={c[1]:.3g}" if not
+                         isinstance(c[1], tuple) else c[0] for c in CASES])
+def test_undrawable_design_names_field_and_limit(tmp_path, path, value, field, limit):
+    design = modify(load_design(default_design_path()), path, value)
     out = tmp_path / "out"
     with pytest.raises(InputError) as err:
         masks.write_mask_set(design, out)
     assert err.value.field == field
     assert limit in (err.value.allowed or "") + str(err.value)
-    assert err.value.file and err.value.file.endswith("d.yaml") and err.value.line
-    assert not out.exists()                     # nothing written
-    assert [p.name for p in tmp_path.iterdir()] == ["designs"]
+    assert err.value.file and err.value.line          # points at the design document
+    assert not out.exists() and list(tmp_path.iterdir()) == []      # nothing written
+
+
+def test_error_points_at_the_line_of_the_yaml(tmp_path):
+    text = default_design_path().read_text()
+    bad = re.sub(r"(\n  beam_width: )[^\n]*", r"\g<1>9 um", text, count=1)
+    path = tmp_path / "designs" / "bad.yaml"
+    path.parent.mkdir()
+    path.write_text(bad)
+    with pytest.raises(InputError) as err:
+        masks.build(load_design(path))
+    line = next(i for i, t in enumerate(bad.splitlines(), 1) if t.startswith("  beam_width: 9 um"))
+    assert err.value.file == str(path) and err.value.line == line

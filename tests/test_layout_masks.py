@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
+import re
 from pathlib import Path
 
 import pytest
@@ -53,7 +55,8 @@ def test_manifest_lists_every_mask_with_tone_area_and_hash(written):
         assert m["open_area_m2"] > 0
         assert m["sha256"] == hashlib.sha256((out / m["file"]).read_bytes()).hexdigest()
         dens = m["density"]
-        assert dens["nx"] == dens["ny"] == len(dens["map"]) == 52       # 1 mm tiles, 52 mm die
+        tiles = math.ceil(manifest["die_size_m"] / 1e-3 - 1e-9)           # 1 mm tiles
+        assert dens["nx"] == dens["ny"] == len(dens["map"]) == tiles
         assert 0.0 <= dens["min"] <= dens["mean"] <= dens["max"] <= 1.0
     assert manifest["combined"]["sha256"] == hashlib.sha256(
         (out / manifest["combined"]["file"]).read_bytes()).hexdigest()
@@ -85,7 +88,7 @@ def test_existing_set_is_replaced_whole_or_not_at_all(written, tmp_path):
     before = _hashes(target)
     bad = tmp_path / "designs" / "bad.yaml"
     bad.parent.mkdir()
-    bad.write_text(DESIGN_TEXT.replace("  beam_width: 10.1 um", "  beam_width: 55 um"))
+    bad.write_text(re.sub(r"(\n  beam_width: )[^\n]*", r"\g<1>55 um", DESIGN_TEXT, count=1))
     with pytest.raises(InputError) as err:
         masks.write_mask_set(load_design(bad), target)
     assert err.value.field == "actuator.beam_width"
@@ -100,7 +103,7 @@ def test_cli_masks(tmp_path, capsys):
     assert "digitized data clear" in text and "micromanipulator-L3.gds" in text
     bad = tmp_path / "designs" / "bad.yaml"
     bad.parent.mkdir()
-    bad.write_text(DESIGN_TEXT.replace("  pair_pitch: 60 um", "  pair_pitch: 15 um"))
+    bad.write_text(re.sub(r"(\n  pair_pitch: )[^\n]*", r"\g<1>15 um", DESIGN_TEXT, count=1))
     assert main(["masks", str(bad), "--out", str(tmp_path / "bad")]) == 2
     err = capsys.readouterr().err
     assert "actuator.beam_width" in err and "pair_pitch" in err
