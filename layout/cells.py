@@ -6,8 +6,8 @@ Every function takes one frozen parameter object from `ligafab.layout.params` an
 pads, cap anchors, in-plane joints; L3 out-of-plane joints, cap anchors; L4 caps, platform.
 Shapes that join overlap (Style.overlap) rather than abut.
 
-Public cells: vbeam, actuator, slider, cap, support, motor, limb, platform, arm, alignment_mark,
-die.  `build_die(dev)` returns the top cell; `arm_extent` checks fit before anything is written.
+Public cells: vbeam, actuator, slider, cap, support, motor, limb, platform, arm, test_actuator,
+alignment_mark, label, die.  `build_die(dev)` returns the top cell; `arm_extent` checks fit before anything is written.
 """
 from __future__ import annotations
 
@@ -355,6 +355,31 @@ def arm(dev: P.DeviceParams) -> Cell:
     return c
 
 
+def test_actuator(m: P.MotorParams) -> Cell:
+    """A free actuator set with its own two bond pads (characterisation, ch. 3.3, fig 5.5)."""
+    a = m.actuator
+    c = Cell(P._key((a, m.pad_size, m.trace_width), "TESTACT"))
+    c.place(actuator(a))
+    half = a.anchor_gap / 2 + a.anchor_length / 2
+    y_pad = a.top + m.pad_space + m.pad_size
+    for s in (-1.0, 1.0):
+        x = s * half
+        lead = path_polygon([(x, a.top - 20.0), (x, y_pad)], m.trace_width)
+        pad = rect(x - m.pad_size / 2, y_pad - m.pad_size / 2, x + m.pad_size / 2,
+                   y_pad + m.pad_size / 2)
+        for layer in ANCHOR:
+            c.add(layer, lead, pad)
+    return c
+
+
+def test_actuator_box(dev: P.DeviceParams) -> tuple:
+    """Die box (um) of the test actuator, bottom centre of the die."""
+    a, m = dev.motor.actuator, dev.motor
+    w = a.span / 2
+    y = -frame_inner(dev.die) + 1500.0
+    return (-w, y, w, y + a.top + m.pad_space + 1.5 * m.pad_size), (0.0, y)
+
+
 # --------------------------------------------------------------------------------------- die
 
 def alignment_mark(lower: str, upper: str, d: P.DieParams) -> Cell:
@@ -415,6 +440,8 @@ def die(dev: P.DeviceParams) -> Cell:
     if d.label:
         x0, y0, _, _ = label_box(d)
         c.place(label(d), (x0, y0))
+    _, origin = test_actuator_box(dev)
+    c.place(test_actuator(dev.motor), origin)
     return c
 
 
@@ -444,6 +471,7 @@ def check_fit(dev: P.DeviceParams, arm_cell: Cell, space: float) -> None:
     fi = frame_inner(dev.die) - space
     need = 0.0
     boxes = [label_box(dev.die)] if dev.die.label else []
+    boxes.append(test_actuator_box(dev)[0])
     h = dev.die.mark_size / 2
     tl = 1.4 * dev.die.mark_label                        # the mark's text below it (5 glyphs)
     boxes += [(x - h, y - h - tl, x - h + 5 * 0.6 * dev.die.mark_label, y + h)
@@ -461,7 +489,7 @@ def check_fit(dev: P.DeviceParams, arm_cell: Cell, space: float) -> None:
                 if lo[0] < x1 + space and hi[0] > x0 - space and lo[1] < y1 + space and \
                         hi[1] > y0 - space:
                     dev.fail("die.size", f"the arm at {math.degrees(phi):g} deg runs into the die "
-                             f"label or an alignment mark near ({(x0 + x1) / 2000:.2f}, "
+                             f"label, an alignment mark or the test actuator near ({(x0 + x1) / 2000:.2f}, "
                              f"{(y0 + y1) / 2000:.2f}) mm", "a larger die")
     if need > fi:
         grow = 2 * (need + space + dev.die.dicing_lane + dev.die.frame_width) / 1000
