@@ -2,12 +2,12 @@
 
     python bench/sweep.py [--evaluator verify|cheap] [--samples N] [--chunk K]
 
-Runs the same Monte Carlo study of the shipped design three times in this process (a fresh
+Runs the same Monte Carlo study of the shipped design five times in this process (a fresh
 results store each time): an untimed warm-up with two workers (the verification run caches the
 FMUs it builds per parameter set: without the warm-up the first timed run would pay for every
-build and the second for none), then timed with one local worker process and with two. Samples per second are
+build and the second for none), then timed twice each with one and with two local workers. Samples per second are
 measured from the first stored result to the last (steady state, pool start-up excluded) and
-also over the whole call (start-up included). The default evaluator is the full verification
+also over the whole call (start-up included), in ABBA order (1, 2, 2, 1 workers) and averaged. The default evaluator is the full verification
 run when it is installed, otherwise the cheap model evaluator (the output says which).
 """
 from __future__ import annotations
@@ -101,7 +101,15 @@ def main(argv=None) -> int:
         measure(study, 2, chunk)
     load = os.getloadavg()[0]
     before = machine_scaling()
-    results = [measure(study, w, chunk) for w in (1, 2)]
+    # ABBA order (1, 2, 2, 1 workers), averaged per worker count: a linear drift in what other
+    # jobs leave of the machine cancels out
+    runs = [measure(study, w, chunk) for w in (1, 2, 2, 1)]
+    results = []
+    for w in (1, 2):
+        mine = [r for r in runs if r["workers"] == w]
+        results.append({"workers": w, "steady": sum(r["steady"] for r in mine) / 2,
+                        "overall": sum(r["overall"] for r in mine) / 2,
+                        "wall": sum(r["wall"] for r in mine) / 2, "verdicts": mine[0]["verdicts"]})
     after = machine_scaling()
     for r in results:
         print(f"  {r['workers']} worker(s): {r['steady']:8.2f} samples/s steady, "
