@@ -9,6 +9,8 @@ def add_arguments(parser):
     parser.add_argument("design", nargs="?", help="design YAML (default: the shipped micromanipulator)")
     parser.add_argument("--out", required=True, help="output folder (replaced whole, atomically)")
     parser.add_argument("--no-drc", action="store_true", help="skip the design rule check")
+    parser.add_argument("--deck", help="DRC deck YAML with extra checks and waivers "
+                        "(default: the shipped layout/drc.yaml)")
 
 
 def run(args) -> int:
@@ -16,7 +18,7 @@ def run(args) -> int:
     from ligafab.process.recipes import default_design_path, load_design
 
     design = load_design(args.design or default_design_path())
-    manifest = write_mask_set(design, args.out, run_drc=not args.no_drc)
+    manifest = write_mask_set(design, args.out, run_drc=not args.no_drc, deck=args.deck)
     for m in manifest["masks"]:
         print(f"{m['file']:32s} {m['process_layer']}  {m['gds_layer']}/{m['gds_datatype']}  "
               f"{m['tone']:22s} open {m['open_area_m2'] * 1e4:.4f} cm^2  "

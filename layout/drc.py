@@ -120,7 +120,15 @@ def _order(v: Violation):
 def load_deck(path=None) -> Deck:
     from ligafab.process.units import parse_quantity
     path = Path(path or DECK)
-    data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise InputError("DRC deck not found", file=str(path)) from None
+    except yaml.YAMLError as exc:
+        raise InputError(f"not valid YAML: {exc}", file=str(path)) from None
+    if not isinstance(data, dict):
+        raise InputError("a DRC deck is a mapping", file=str(path),
+                         allowed="keys angle_limit, grid, enclosure, waivers")
 
     def q(text, dim, where):
         try:

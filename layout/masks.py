@@ -74,7 +74,7 @@ def lyp_text(dev) -> str:
     return "\n".join(rows) + "\n"
 
 
-def write_into(design, folder: Path, run_drc: bool = True, built=None) -> dict:
+def write_into(design, folder: Path, run_drc: bool = True, built=None, deck=None) -> dict:
     """Write the complete set into an existing empty folder; returns the manifest."""
     from ligafab.layout import writer
     dev, top = built or build(design)
@@ -119,7 +119,7 @@ def write_into(design, folder: Path, run_drc: bool = True, built=None) -> dict:
     }
     if run_drc:
         from ligafab.layout import drc
-        result = drc.check(combined, dev)
+        result = drc.check(combined, dev, drc.load_deck(deck) if deck else None)
         (folder / "drc.txt").write_text(result.report(), encoding="utf-8")
         result.write_lyrdb(folder / "drc.lyrdb")
         manifest["drc"] = {"report": "drc.txt", "markers": "drc.lyrdb",
@@ -130,16 +130,21 @@ def write_into(design, folder: Path, run_drc: bool = True, built=None) -> dict:
     return manifest
 
 
-def write_mask_set(design, out_dir, run_drc: bool = True) -> dict:
-    """Build and check first, then write the set beside `out_dir` and swap it in atomically."""
+def write_mask_set(design, out_dir, run_drc: bool = True, deck=None) -> dict:
+    """Build and check first, then write the set beside `out_dir` and swap it in atomically.
+
+    `deck`: a DRC deck YAML (default layout/drc.yaml), read before anything is written."""
     out = Path(out_dir)
     built = build(design)                       # InputError here: nothing written
+    if run_drc and deck:
+        from ligafab.layout import drc
+        drc.load_deck(deck)
     out.parent.mkdir(parents=True, exist_ok=True)
     if out.exists() and not out.is_dir():
         raise LigafabError(f"{out} exists and is not a folder")
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.new-", dir=out.parent))
     try:
-        manifest = write_into(design, tmp, run_drc, built)
+        manifest = write_into(design, tmp, run_drc, built, deck)
         os.chmod(tmp, 0o755)
         if out.exists():
             old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old-", dir=out.parent))

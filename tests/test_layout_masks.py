@@ -154,3 +154,19 @@ def test_slider_is_free_of_the_actuators(written):
     it1.unselect_all_cells()
     it1.select_cells("ACT_*")
     assert moving.interacting(kdb.Region(it1)).is_empty()
+
+
+def test_cli_masks_with_a_deck_that_waives_nothing(tmp_path, capsys):
+    """Without the engagement-gap waiver the 8 um rest gaps fail the 10 um space rule: exit 1."""
+    deck = tmp_path / "strict.yaml"
+    deck.write_text("angle_limit: 80 deg\ngrid: 1 nm\nwaivers: []\n")
+    out = tmp_path / "strict"
+    code = main(["masks", "--out", str(out), "--deck", str(deck)])
+    text = (out / "drc.txt").read_text()
+    design = load_design(default_design_path())
+    if design.motor.engagement_gap * 1e6 < 10.0:
+        assert code == 1 and "FAILED" in text and " space " in text
+    else:
+        assert code == 0
+    assert main(["masks", "--out", str(tmp_path / "x"), "--deck", str(tmp_path / "none.yaml")]) == 2
+    assert not (tmp_path / "x").exists()
