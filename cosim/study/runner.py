@@ -117,7 +117,7 @@ def write_outputs(study: Study, rows: list[dict], out: Path, source=None) -> dic
         name = write_sample_design(study, source, out, "worst", w["index"], w["inputs"])
         w["design_file"] = name
         w["reproduce"] = [f"ligafab verify {out / name}",
-                          f"ligafab sweep {study.file} --out {out} --only {w['index']}"]
+                          f"ligafab sweep {study.file} --out {out / 'rerun'} --only {w['index']}"]
     summary["plots"] = [f"plots/{p}" for p in analysis.plots(summary, rows, out / "plots")]
     write_text(out / "results.csv", store_mod.to_csv_text(rows))
     write_bytes(out / "results.parquet", store_mod.to_parquet_bytes(rows))
