@@ -192,3 +192,10 @@ def test_cli_bad_study_is_one_line_exit_2_and_runs_nothing(tmp_path):
         f"ligafab sweep: error: {path}:8: vary.actuator.beam_width.std: std must be > 0, got '0 um' "
         "(allowed: std > 0)"]
     assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("name, size", [("process-variation", 200), ("beam-sweep", 5 * 3 * 8)])
+def test_shipped_studies_load_by_name(name, size):
+    s = load_study(name)
+    assert s.size == size and s.evaluator == "verify"
+    assert Path(s.file) == ROOT / "recipes" / "studies" / f"{name}.yaml"
