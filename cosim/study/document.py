@@ -7,22 +7,32 @@
     samples: 200                      # Monte Carlo samples per grid point
     seed: 20261213
     vary:                             # Monte Carlo distributions over design paths
-      actuator.beam_width: {distribution: normal, std: 0.3 um}           # mean = design value
-      motor.friction: {distribution: uniform, low: 0.40, high: 0.70}
-      actuator.beam_length: {distribution: truncated_normal, std: 10 um, low: 2980 um, high: 3020 um}
+      metrology.thickness.L2: {distribution: normal, relative: true, mean: 1, std: 5 %}  # x plan
+      metrology.thickness.L1: {distribution: normal, relative: true, std: 5 %}  # the gap under L2
+      metrology.width_bias: {distribution: truncated_normal, mean: -0.3 um, std: 0.3 um,
+                             low: -1.2 um, high: 0.6 um}
+      motor.friction: {distribution: uniform, low: 0.35, high: 0.60}
       motor.tooth_angle: {distribution: lognormal, median: 30 deg, sigma: 0.02}
-      some.thickness: {distribution: normal, relative: true, mean: 1, std: 3 %}   # factor on the design value
+      actuator.beam_width: {distribution: normal, std: 0.3 um}           # mean = design value
     grid:                             # design sweep: the Cartesian product of the axes
       actuator.n_pairs: [1, 2, 3]
       actuator.beam_length: {start: 2800 um, stop: 3400 um, step: 100 um}
 
-Every quantity is parsed with pint into SI base units (the units contract of the design loader)
-and must have the same kind of unit as the design field it varies. Sample i is grid point
+Distributions: normal (mean, std), uniform (low, high), lognormal (median, sigma = std of the
+log), truncated_normal (mean, std, low, high). mean/median default to the design's value;
+`relative: true` makes the parameters dimensionless factors on it (plating non-uniformity).
+Paths: see ligafab.cosim.study.paths (the process recipe itself is not varied: the as-fabricated
+metrology.thickness.<layer> is).
+
+Every quantity is parsed with the design loader's units and ranges (ligafab.process.fields) in
+SI base units and must have the dimension of the design field it varies. Sample i is grid point
 i // samples with Monte Carlo replicate r = i % samples; replicate r's draw of quantity q comes from
-numpy's PCG64 seeded with SeedSequence(seed, spawn_key=(r, q)), so a sample's inputs depend only
-on (seed, i): never on the executor, the worker or the order samples run in, and every grid point
-sees the same Monte Carlo realisations (common random numbers: yield differences between grid
-points are not drowned in sampling noise).
+numpy's PCG64 seeded with SeedSequence(seed, spawn_key=(r, q)) (= SeedSequence(seed).spawn()[r]
+.spawn()[q]), so a sample's inputs depend only on (seed, i): never on the executor, the worker or
+the order samples run in, and every grid point sees the same Monte Carlo realisations (common
+random numbers: yield differences between grid points are not drowned in sampling noise).
+Drawn values are rounded to the 12 significant digits the loader keeps, so the design file
+written for a sample loads back to exactly its inputs.
 """
 from __future__ import annotations
 
