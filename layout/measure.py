@@ -53,6 +53,11 @@ def measure(source, layers=None) -> dict:
         gl = layers if isinstance(layers, dict) else {m.name: (m.gds_layer, m.gds_datatype)
                                                       for m in getattr(layers, "layers", layers)}
     cells = _cells(source)
+    present = {k for c in cells.values() if isinstance(c, dict) for k in c["shapes"]}
+    missing = [n for n in ("L2", "L3", "L4") if gl[n] not in present]
+    if missing:
+        raise ValueError(f"no shapes on {', '.join(missing)}: measure reads the combined GDS of "
+                         "the die (manifest 'combined'), not a single-mask file")
     out = {}
 
     # V-beam: the right arm's long edges give beta and the width

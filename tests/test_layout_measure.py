@@ -51,3 +51,11 @@ def test_read_back_follows_changed_parameters():
     dev, top = masks.build(design)
     lib = writer.to_library(top, masks.layer_map(dev))
     _check(design, measure(lib, dev))
+
+
+def test_single_mask_file_is_refused_with_a_hint(tmp_path):
+    design = load_design(default_design_path())
+    manifest = masks.write_mask_set(design, tmp_path / "m", run_drc=False)
+    l2 = next(m["file"] for m in manifest["masks"] if m["process_layer"] == "L2")
+    with pytest.raises(ValueError, match="combined"):
+        measure(tmp_path / "m" / l2)
