@@ -102,8 +102,8 @@ def test_distributions_have_their_moments(tmp_path):
     ("median: 300 mA", "median: 300 mV", 12, "vary.actuator.drive_current.median", "not a unit of current"),
     ("seed: 3", "seed: -1", 6, "seed", "not a seed"),
     ("[1, 2, 3]", "[1, two, 3]", 14, "grid.actuator.n_pairs[1]", "expected a number"),
-    ("actuator.n_pairs: [1, 2, 3]", "process.layers.L2.nickel_thickness: [20 um]", 14,
-     "grid.process.layers.L2.nickel_thickness", "metrology.thickness"),
+    ("actuator.n_pairs: [1, 2, 3]", "process.layers.L7.nickel_thickness: [20 um]", 14,
+     "grid.process.layers.L7.nickel_thickness", "no element named 'L7'"),
     ("metrology.thickness.L2:", "metrology.thickness.L9:", 10, "vary.metrology.thickness.L9", "no layer 'L9'"),
     ("low: 40 %", "low: -0.1", 9, "vary.motor.friction.low", "zero or negative"),
     ("std: 2 deg,", "std: 2 deg, spread: 1,", 11, "vary.motor.tooth_angle.spread", "not a parameter"),
@@ -199,3 +199,20 @@ def test_shipped_studies_load_by_name(name, size):
     s = load_study(name)
     assert s.size == size and s.evaluator == "verify"
     assert Path(s.file) == ROOT / "recipes" / "studies" / f"{name}.yaml"
+
+
+def test_process_paths_vary_a_copy_of_the_recipe(tmp_path):
+    """The one-layer process's gap is its oxide: a process path, written into the sample's own
+    copy of the recipe so that the sample design file reproduces it."""
+    design = load_design(DESIGN)
+    over = {"process.layers.L1.nickel_thickness": 9.5e-6, "process.substrate.oxide.thickness": 2.5e-6,
+            "motor.friction": 0.41}
+    varied = apply_overrides(design, over)
+    assert varied.process.layers[0].nickel_thickness == 9.5e-6 and design.process.layers[0].nickel_thickness == 10e-6
+    assert varied.process.substrate.oxide.thickness == 2.5e-6
+    path = DesignSource.of(DESIGN).write_sample(tmp_path, over, tag="sample-3")
+    back = load_design(path)
+    assert back.process_name == f"{design.process_name}-sample-3"
+    assert back.process.layers[0].nickel_thickness == 9.5e-6
+    assert back.process.substrate.oxide.thickness == 2.5e-6 and back.motor.friction == 0.41
+    assert (tmp_path / "process" / f"{design.process_name}-sample-3.yaml").is_file()

@@ -21,8 +21,9 @@
 Distributions: normal (mean, std), uniform (low, high), lognormal (median, sigma = std of the
 log), truncated_normal (mean, std, low, high). mean/median default to the design's value;
 `relative: true` makes the parameters dimensionless factors on it (plating non-uniformity).
-Paths: see ligafab.cosim.study.paths (the process recipe itself is not varied: the as-fabricated
-metrology.thickness.<layer> is).
+Paths: see ligafab.cosim.study.paths; `process.*` paths vary the design's process recipe (e.g.
+process.substrate.oxide.thickness, the gap of the one-layer process), and a sample's design file
+then comes with its own copy of the recipe.
 
 Every quantity is parsed with the design loader's units and ranges (ligafab.process.fields) in
 SI base units and must have the dimension of the design field it varies. Sample i is grid point
@@ -262,7 +263,8 @@ def load_study(path, *, evaluator: str | None = None) -> Study:
     # Every override must apply to the design before any sample runs.
     design_paths.apply_overrides(design, study.inputs(0))
     h = hashlib.sha256()
-    for part in (text, design_file.read_text(encoding="utf-8"), str(evaluator)):
+    process_text = Path(str(design.process.source_path)).read_text(encoding="utf-8")
+    for part in (text, design_file.read_text(encoding="utf-8"), process_text, str(evaluator)):
         h.update(part.encode())
         h.update(b"\0")
     return dataclasses.replace(study, digest=h.hexdigest())
@@ -273,9 +275,6 @@ def _target(doc, section, path, line, design):
     from ligafab.process import fields
     where = f"{section}.{path}"
     allowed = ", ".join(design_paths.numeric_paths(design)) + ", ..."
-    if path.split(".")[0] == "process":
-        raise doc.error(line, where, "a study varies the design, not its process recipe: vary the "
-                        "as-fabricated thickness instead", "metrology.thickness.<layer>")
     try:
         kind = design_paths.field_kind(path)
         nominal = design_paths.nominal(design, path)

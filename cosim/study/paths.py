@@ -2,7 +2,8 @@
 
 A path is YAML keys joined by dots, with [k] for a list element and a layer name for an element
 of the process's layer list: `actuator.beam_length`, `motor.friction`, `mechanism.phi[0]`,
-`metrology.thickness.L2`, `metrology.width_bias`, `process.layers.L1.nickel_thickness`.
+`metrology.thickness.L2`, `metrology.width_bias`, `process.layers.L1.nickel_thickness`,
+`process.substrate.oxide.thickness` (the gap of the one-layer oxide-release process).
 The field declarations of the design loader (ligafab.process.recipes: DESIGN, PROCESS) give each
 path's dimension and range, so a study parameter is read with the same units and bounds as the
 design field it varies. The loaded design is a tree of frozen dataclasses; an override rebuilds
@@ -102,7 +103,9 @@ def nominal(design, path: str):
     parts = split(path)
     try:
         value = get(design, path)
-    except KeyError:
+    except KeyError as exc:
+        if parts[0] != "metrology":
+            raise KeyError(f"{path!r}: {exc.args[0]}") from None
         value = None
     if value is None and parts == ["metrology", "width_bias"]:
         return 0.0
@@ -253,10 +256,12 @@ def format_like(si_value, template):
     return format_si(si_value, unit, digits=digits)
 
 
-def design_text_with(design_text: str, overrides: dict, header: str) -> str:
-    """The design document with each override written in the unit its field already uses."""
+def design_text_with(design_text: str, overrides: dict, header: str, replace: dict | None = None) -> str:
+    """The design document with each override written in the unit its field already uses
+    (`replace`: top-level keys set to the given plain values, e.g. a renamed process)."""
     import yaml
     raw = yaml.safe_load(design_text)
+    raw.update(replace or {})
     for path, value in overrides.items():
         parts = split(path)
         template = _raw_get(raw, parts)
@@ -299,15 +304,27 @@ class DesignSource:
         return _parse_source(self)
 
     def write_sample(self, folder, overrides: dict, header: str = "", subdir: str = "designs",
-                     name: str | None = None) -> str:
+                     name: str | None = None, tag: str = "sample") -> str:
         """Write the design with `overrides` as folder/<subdir>/<name> and its process recipe in
-        folder/process/ (where the loader looks first, so the file is self-contained)."""
+        folder/process/ (where the loader looks first, so the file is self-contained).
+
+        Overrides of `process.*` paths go into a copy of the recipe named <recipe>-<tag>, which
+        the written design names as its process."""
         from pathlib import Path
         from ligafab.atomic import write_text
         folder = Path(folder)
         design_path = folder / subdir / (name or Path(self.design_file).name)
-        write_text(folder / "process" / Path(self.process_file).name, self.process_text)
-        write_text(design_path, design_text_with(self.design_text, overrides, header))
+        own = {k: v for k, v in overrides.items() if not k.startswith("process.")}
+        of_process = {k[len("process."):]: v for k, v in overrides.items() if k.startswith("process.")}
+        if of_process:
+            process_name = f"{Path(self.process_file).stem}-{tag}"
+            write_text(folder / "process" / f"{process_name}.yaml",
+                       design_text_with(self.process_text, of_process, header, {"name": process_name}))
+            text = design_text_with(self.design_text, own, header, {"process": process_name})
+        else:
+            write_text(folder / "process" / Path(self.process_file).name, self.process_text)
+            text = design_text_with(self.design_text, own, header)
+        write_text(design_path, text)
         return str(design_path)
 
 

@@ -141,7 +141,8 @@ def write_sample_design(study: Study, source, out: Path, subdir: str, index: int
     header = (f"# Sample {index} of study {study.name} (seed {study.seed}), written by ligafab sweep.\n"
               f"# Base design: {study.design_file}\n"
               + "".join(f"#   {k} = {v!r} (SI)\n" for k, v in inputs.items()))
-    path = source.write_sample(out, inputs, header, subdir=subdir, name=f"sample_{index}.yaml")
+    path = source.write_sample(out, inputs, header, subdir=subdir, name=f"sample_{index}.yaml",
+                               tag=f"sample-{index}")
     return str(Path(path).relative_to(out))
 
 
