@@ -1,6 +1,6 @@
 """Study throughput with 1 and 2 local worker processes, and the scaling ratio (target >= 1.8x).
 
-    python bench/sweep.py [--evaluator verify|cheap] [--samples N] [--chunk K]
+    python bench/sweep.py [--evaluator verify|cheap] [--samples N] [--chunk K] [--dask]
 
 Runs the same Monte Carlo study of the shipped design five times in this process (a fresh
 results store each time): an untimed warm-up with two workers (the verification run caches the
@@ -60,19 +60,30 @@ def default_evaluator() -> str:
     return "verify" if check_evaluator_name("verify") is None else "cheap"
 
 
-def measure(study, workers: int, chunk: int) -> dict:
+def measure(study, workers: int, chunk: int, dask: bool = False) -> dict:
     from ligafab.cosim.study import run_study
+    cluster = client = None
+    if dask:
+        from distributed import Client, LocalCluster
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                               host="127.0.0.1", dashboard_address=None, silence_logs=40)
+        client = Client(cluster, set_as_default=False)
     stamps, verdicts = [], {}
 
     def on_result(result, _store):
         stamps.append(time.perf_counter())
         verdicts[result["verdict"]] = verdicts.get(result["verdict"], 0) + 1
 
-    with tempfile.TemporaryDirectory() as tmp:
-        t0 = time.perf_counter()
-        run = run_study(study, Path(tmp) / "out", workers=workers, chunk=chunk, progress=False,
-                        report=False, on_result=on_result)
-        total = time.perf_counter() - t0
+    try:
+        with tempfile.TemporaryDirectory() as tmp:
+            t0 = time.perf_counter()
+            run = run_study(study, Path(tmp) / "out", workers=workers, chunk=chunk, progress=False,
+                            report=False, on_result=on_result, client=client)
+            total = time.perf_counter() - t0
+    finally:
+        if client is not None:
+            client.close()
+            cluster.close()
     assert run.stored == study.size
     steady = (len(stamps) - 1) / (stamps[-1] - stamps[0]) if len(stamps) > 1 else float("nan")
     return {"workers": workers, "steady": steady, "overall": study.size / total, "wall": total,
@@ -85,6 +96,8 @@ def main(argv=None) -> int:
     p.add_argument("--samples", type=int, default=None)
     p.add_argument("--chunk", type=int, default=None)
     p.add_argument("--no-warmup", action="store_true", help="skip the untimed warm-up run")
+    p.add_argument("--dask", action="store_true",
+                   help="workers of a dask.distributed LocalCluster instead of the process pool")
     args = p.parse_args(argv)
     evaluator = args.evaluator or default_evaluator()
     samples = args.samples or (24 if evaluator == "verify" else 600)
@@ -96,14 +109,15 @@ def main(argv=None) -> int:
                                      evaluator=evaluator, samples=samples), encoding="utf-8")
         study = load_study(path)
     print(f"bench/sweep.py: evaluator {evaluator}, {samples} samples, {chunk} per task, "
-          f"{os.cpu_count()} cores, local process pool")
+          f"{os.cpu_count()} cores, " + ("Dask LocalCluster (start-up excluded)" if args.dask
+                                          else "local process pool"))
     if not args.no_warmup:
-        measure(study, 2, chunk)
+        measure(study, 2, chunk, args.dask)
     load = os.getloadavg()[0]
     before = machine_scaling()
     # ABBA order (1, 2, 2, 1 workers), averaged per worker count: a linear drift in what other
     # jobs leave of the machine cancels out
-    runs = [measure(study, w, chunk) for w in (1, 2, 2, 1)]
+    runs = [measure(study, w, chunk, args.dask) for w in (1, 2, 2, 1)]
     results = []
     for w in (1, 2):
         mine = [r for r in runs if r["workers"] == w]

@@ -145,6 +145,9 @@ def size_design(design, *, F_s: float | None = None, conservative: bool = True,
 
     # 1-2: slider force, wedge (eq 3.25), required deflection
     if F_s is None:
+        if design.trajectory is None:
+            raise LigafabError(f"{design.name}: no trajectory to take the maximum slider force "
+                               "along: add `trajectory` to the design or give the force (--slider-force)")
         mx = cheap.max_slider_force(design, dt=dt)
         F_s, F_s_source = mx["F"], (f"manipulator dynamics along the trajectory (limb {mx['limb']} "
                                     f"at t = {mx['t']:.3g} s)")
