@@ -8,7 +8,6 @@ returns the cell tree as plain numpy for `measure`.
 from __future__ import annotations
 
 import datetime
-import math
 import re
 from pathlib import Path
 
@@ -151,7 +150,3 @@ def library_data(lib) -> dict:
         out[c.name] = {"shapes": shapes, "refs": refs}
     out["__top__"] = [c.name for c in lib.top_level()]
     return out
-
-
-def degrees(rad: float) -> float:
-    return math.degrees(rad)
