@@ -140,16 +140,15 @@ def test_unreachable_scheduler_fails_at_once(study, tmp_path):
     with pytest.raises(LigafabError, match=f"cannot reach the Dask scheduler at tcp://127.0.0.1:{port}"):
         run_study(study, tmp_path / "out", scheduler=f"tcp://127.0.0.1:{port}", progress=False)
     assert time.monotonic() - t0 < 6
-    # nothing ran: the store has no samples
-    assert stored(tmp_path / "out") == []
+    assert not (tmp_path / "out").exists()  # nothing ran, nothing was written
 
 
 def test_local_pool_survives_a_dying_worker(study, reference, tmp_path, monkeypatch):
     """A local worker process that dies breaks the process pool: it is rebuilt and the samples it
     held run again; the results equal the reference run."""
-    import dataclasses
     monkeypatch.setenv("LIGAFAB_TEST_MARKER", str(tmp_path / "crashed"))
-    crashing = dataclasses.replace(study, evaluator="test_study_dask:crash_once")
+    crashing = load_study(write_study(tmp_path, evaluator="test_study_dask:crash_once"))
+    assert [crashing.inputs(i) for i in range(crashing.size)] == [study.inputs(i) for i in range(study.size)]
     run = run_study(crashing, tmp_path / "out", workers=2, progress=False)
     assert (tmp_path / "crashed").exists() and run.info["pool_rebuilds"] >= 1
     assert stored(tmp_path / "out") == stored(reference)

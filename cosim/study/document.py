@@ -262,12 +262,18 @@ def load_study(path, *, evaluator: str | None = None) -> Study:
                   digest="")
     # Every override must apply to the design before any sample runs.
     design_paths.apply_overrides(design, study.inputs(0))
-    h = hashlib.sha256()
     process_text = Path(str(design.process.source_path)).read_text(encoding="utf-8")
-    for part in (text, design_file.read_text(encoding="utf-8"), process_text, str(evaluator)):
+    digest = study_digest(text, design_file.read_text(encoding="utf-8"), process_text, str(evaluator))
+    return dataclasses.replace(study, digest=digest)
+
+
+def study_digest(study_text: str, design_text: str, process_text: str, evaluator: str) -> str:
+    """SHA-256 that binds results to one study: its text, the design's, the recipe's, the evaluator."""
+    h = hashlib.sha256()
+    for part in (study_text, design_text, process_text, evaluator):
         h.update(part.encode())
         h.update(b"\0")
-    return dataclasses.replace(study, digest=h.hexdigest())
+    return h.hexdigest()
 
 
 def _target(doc, section, path, line, design):

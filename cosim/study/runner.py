@@ -19,7 +19,7 @@ from ligafab.atomic import write_bytes, write_text
 from ligafab.errors import LigafabError
 
 from . import analysis, paths as design_paths, store as store_mod
-from .document import Study
+from .document import Study, study_digest
 from .execution import connect, run_dask, run_local
 
 DB_NAME = "results.sqlite"
@@ -48,19 +48,24 @@ def run_study(study: Study, out, *, scheduler: str | None = None, client=None, w
     """
     out = Path(out)
     design = design_paths.DesignSource.of(study.design_file)
+    if study.digest and Path(study.file).is_file() and study.digest != study_digest(
+            Path(study.file).read_text(encoding="utf-8"), design.design_text, design.process_text,
+            study.evaluator):
+        raise LigafabError(f"{study.file}, its design or its process recipe changed since the study "
+                           "was loaded: load it again")
+    wanted = list(range(study.size)) if only is None else sorted(set(int(i) for i in only))
+    for i in wanted:
+        if not 0 <= i < study.size:
+            raise LigafabError(f"sample {i} does not exist in study {study.name} (0..{study.size - 1})")
+    own_client = None
+    if scheduler and client is None:
+        client = own_client = connect(scheduler)  # raises at once if unreachable, before any file
     store = store_mod.ResultsStore(out / DB_NAME)
     try:
         store.bind(study.digest, study.size, fresh=fresh)
         done = store.done()
-        wanted = list(range(study.size)) if only is None else sorted(set(int(i) for i in only))
-        for i in wanted:
-            if not 0 <= i < study.size:
-                raise LigafabError(f"sample {i} does not exist in study {study.name} (0..{study.size - 1})")
         todo = [i for i in wanted if i not in done]
         skipped = len(wanted) - len(todo)
-        own_client = None
-        if scheduler and client is None:
-            client = own_client = connect(scheduler)  # raises at once if unreachable
         counts = list(store.count())  # [stored, failing], kept in memory: O(1) per sample
         bar = _progress(study, counts, len(wanted), skipped, progress)
         stored = 0
@@ -88,8 +93,6 @@ def run_study(study: Study, out, *, scheduler: str | None = None, client=None, w
         finally:
             if bar is not None:
                 bar.close()
-            if own_client is not None:
-                own_client.close()
         rows = store.rows()
         summary = None
         if report and len(rows) == study.size:
@@ -97,6 +100,8 @@ def run_study(study: Study, out, *, scheduler: str | None = None, client=None, w
         return StudyRun(study, out, stored, skipped, store.duplicates, info, summary)
     finally:
         store.close()
+        if own_client is not None:
+            own_client.close()
 
 
 def _progress(study, counts, total, initial, enabled):
