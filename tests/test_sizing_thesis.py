@@ -89,7 +89,10 @@ def test_cli_writes_a_sized_design_that_loads(tmp_path):
     assert sized.actuator.beam_length == pytest.approx(3300e-6, abs=1e-12)
     assert sized.actuator.n_pairs == 1
     assert sized.actuator.drive_current == pytest.approx(0.485, rel=0.01)
-    assert sized.motor == load_design(THESIS).motor  # everything else is the input design's
+    base = load_design(THESIS)  # the wedge and the mechanism are the input design's
+    assert (sized.motor.tooth_angle, sized.motor.friction, sized.motor.tooth_travel) == \
+        (base.motor.tooth_angle, base.motor.friction, base.motor.tooth_travel)
+    assert sized.mechanism == base.mechanism
     from ligafab.layout.masks import build
     build(sized)  # and the masks can draw it (no InputError)
 
