@@ -43,21 +43,19 @@ def main(argv=None) -> int:
     stage = verify.Stage(design=recipes.load_design(path), design_path=path)
     with tempfile.TemporaryDirectory(prefix="ligafab-bench-") as tmp:
         prep = verify.prepare(stage, Path(tmp), step=args.step)
-        cold = verify.cold_start_variant(prep, Path(tmp) / "cold.ssp")
         reals = sorted(_real_outputs(prep))
         n_comp = len(prep.system.components)
         print(f"system: {n_comp} FMUs, {len(prep.system.connections)} connections, step {prep.step:g} s, "
               f"{len(reals)} recorded signals (every Real output)")
         for label, ssp, note in (
                 ("default system.ssp, whole trajectory", prep.ssp_path,
-                 "ligafab runs its thermal warm-up first; Ecos cannot, so its sliders slip at t = 0 and "
-                 "its run is not physical, but it makes the same FMU calls per step"),
-                ("cold-start variant, first segment", cold, "identical physics in both importers")):
+                 "the same physics in both importers: the actuators start at the steady state of "
+                 "their t0 currents (start_steady, values exchanged in initialization mode)"),):
             steps = None
 
             def ours():
                 nonlocal steps
-                with Master(ssp) as m:
+                with Master(ssp, init_sweeps=verify.INIT_SWEEPS) as m:
                     steps = m.run().steps
 
             t_ours = _best(ours, args.repeat)

@@ -138,7 +138,7 @@ class Master:
                  algorithm: str = "gauss-seidel", record: Iterable[str] | None = None,
                  decimation: int = 1, parameters: dict[str, dict[str, Any]] | None = None,
                  expected: dict[str, dict[str, str]] | None = None, init_sweeps: int = 0,
-                 warm_up: bool = True, discrete: Iterable[str] | None = None):
+                 discrete: Iterable[str] | None = None):
         if algorithm not in ("gauss-seidel", "jacobi"):
             raise LigafabError(f"unknown co-simulation algorithm {algorithm!r} (allowed: gauss-seidel, jacobi)")
         self.ssp_path = Path(ssp)
@@ -154,11 +154,6 @@ class Master:
         self.init_sweeps = max(0, int(init_sweeps))
         # Integer/Boolean outputs to put on the bus ("comp.var"); None: all of them
         self.discrete = None if discrete is None else set(discrete)
-        self.warm_up = float(self.system.warm_up) if warm_up else 0.0
-        self.warm = set(self.system.warm_components) if self.warm_up > 0 else set()
-        unknown = self.warm - {c.name for c in self.system.components}
-        if unknown:
-            raise LigafabError(f"{ssp}: warm-up components {', '.join(sorted(unknown))} are not in the system")
         self._tmp = Path(tempfile.mkdtemp(prefix="ligafab-master-"))
         self._logger = _Logger()
         self.instances: list[_Instance] = []
@@ -250,9 +245,8 @@ class Master:
 
         comps = {c.name: c for c in self.system.components}
         for inst in self.instances:
-            ts = t0 - self.warm_up if inst.name in self.warm else t0
             self._call(inst, "fmi2SetupExperiment",
-                       lambda inst=inst, ts=ts: inst.slave.setupExperiment(startTime=ts), ts)
+                       lambda inst=inst: inst.slave.setupExperiment(startTime=t0), t0)
             params = dict(comps[inst.name].parameters)
             params.update(self.overrides.get(inst.name, {}))
             self._apply_parameters(inst, params)
@@ -410,11 +404,24 @@ class Master:
                 for op in ops:
                     fnames[id(op)] = label
 
-        # ---- initialization: parameters applied; enter/exit; initial outputs on the bus
+        # ---- initialization: parameters applied; enter; optional exchange; exit; outputs on the bus
         for inst in self.instances:
             self._call(inst, "fmi2EnterInitializationMode", inst.slave.enterInitializationMode, t0)
-        # inputs of the initialization: the start values of connected outputs are not known
-        # before exit; exchange once after exit so the first step sees consistent inputs
+        # consistent start: in initialization mode, exchange outputs and inputs at t0 in component
+        # order `init_sweeps` times (Gauss-Seidel sweeps), so that the initial states the FMUs fix
+        # at exit (e.g. a ThermalActuator with start_steady at the steady state of its drive
+        # current) and the first step see the connected values instead of the inputs' start values.
+        # Ecos does the same with one Jacobi sweep per instance before it leaves initialization.
+        # The sweeps are repeated after exit (for FMUs whose outputs only take their initial
+        # values at exit; with ours they change nothing).
+        def sweeps():
+            for _ in range(self.init_sweeps):
+                for n in order:
+                    for f, a, check in sets[n] + gets[n]:
+                        st = f(*a)
+                        if check and st > 1:
+                            raise SimulationError(n, t0, self._logger.last(n), "initial exchange", st)
+        sweeps()
         for inst in self.instances:
             self._call(inst, "fmi2ExitInitializationMode", inst.slave.exitInitializationMode, t0)
         for n in order:
@@ -422,15 +429,7 @@ class Master:
                 st = f(*a)
                 if check and st > 1:
                     raise SimulationError(n, t0, self._logger.last(n), "fmi2Get", st)
-        # optional consistent start: exchange inputs and (direct-feedthrough) outputs at t0 in
-        # component order `init_sweeps` times, so the first step sees connected inputs instead
-        # of the inputs' start values (Ecos starts from the start values: init_sweeps = 0)
-        for _ in range(self.init_sweeps):
-            for n in order:
-                for f, a, check in sets[n] + gets[n]:
-                    st = f(*a)
-                    if check and st > 1:
-                        raise SimulationError(n, t0, self._logger.last(n), "initial exchange", st)
+        sweeps()
 
         # ---- recording
         if self.record is None:
@@ -446,29 +445,6 @@ class Master:
         trace = np.empty((n_rec, len(cols)))
         times = t0 + h * self.decimation * np.arange(n_rec)
         all_cols = self.record is None
-
-        # ---- warm-up (ligafab extension, SSP annotation): the warm components alone step from
-        # t0 - warm_up to t0 with the other components' t0 outputs held on the bus, e.g. the
-        # thermal actuators reach the steady state of their t0 currents before the mechanism
-        # loads the sliders (a device at rest is holding its position, not cooling from ambient)
-        if self.warm:
-            n_warm = int(round(self.warm_up / h))
-            warm_plan = [op for n in order if n in self.warm for op in sets[n] + steps[n] + gets[n]]
-            warm_owner = [n for n in order if n in self.warm
-                          for _ in range(len(sets[n]) + len(steps[n]) + len(gets[n]))]
-            for k in range(n_warm):
-                tcur.value = t0 - self.warm_up + k * h
-                for idx, (f, a, check) in enumerate(warm_plan):
-                    st = f(*a)
-                    if check and st > 1:
-                        err = SimulationError(warm_owner[idx], tcur.value, self._logger.last(warm_owner[idx]),
-                                              "fmi2DoStep (warm-up)", st)
-                        # one row: the system as it stood when the warm-up failed
-                        err.partial = Result(np.array([tcur.value]), rec_names,
-                                             (bus_np if all_cols else bus_np[cols]).copy()[None, :],
-                                             self._logger.warnings(), _time.perf_counter() - wall0,
-                                             0, self.algorithm, h)
-                        raise err
 
         trace[0] = bus_np if all_cols else bus_np[cols]
         bar = None
@@ -538,9 +514,9 @@ class Master:
 def simulate(ssp: str | Path, step_size: float | None = None, stop_time: float | None = None,
              algorithm: str = "gauss-seidel", record: Iterable[str] | None = None,
              decimation: int = 1, progress: bool = False, parameters=None, expected=None,
-             init_sweeps: int = 0, warm_up: bool = True, discrete=None) -> Result:
+             init_sweeps: int = 0, discrete=None) -> Result:
     """Load, run and close: the one-call form of `Master`."""
     with Master(ssp, step_size=step_size, algorithm=algorithm, record=record,
                 decimation=decimation, parameters=parameters, expected=expected,
-                init_sweeps=init_sweeps, warm_up=warm_up, discrete=discrete) as m:
+                init_sweeps=init_sweeps, discrete=discrete) as m:
         return m.run(stop_time=stop_time, progress=progress)

@@ -69,10 +69,6 @@ class System:
     stop_time: float = 1.0
     step_size: float | None = None          # ligafab's step, in a DefaultExperiment annotation
     description: str = ""
-    # ligafab master only (annotation): these components run alone for `warm_up` seconds
-    # before the start time (thermal actuators reaching the steady state of their t0 currents)
-    warm_up: float = 0.0
-    warm_components: list[str] = field(default_factory=list)
 
     def component(self, name: str) -> Component:
         for c in self.components:
@@ -146,13 +142,9 @@ def ssd_text(system: System) -> str:
     out.append(f'  <ssd:DefaultExperiment startTime="{_num(system.start_time)}" '
                f'stopTime="{_num(system.stop_time)}">')
     if system.step_size is not None:
-        warm = ""
-        if system.warm_up > 0 and system.warm_components:
-            warm = (f' warmUp="{_num(system.warm_up)}" '
-                    f'warmUpComponents={q(" ".join(system.warm_components))}')
         out.append('    <ssd:Annotations><ssc:Annotation type="org.ligafab.master">'
                    f'<ligafab:Master xmlns:ligafab="urn:ligafab:master" stepSize="{_num(system.step_size)}"'
-                   f"{warm}/></ssc:Annotation></ssd:Annotations>")
+                   "/></ssc:Annotation></ssd:Annotations>")
     out.append("  </ssd:DefaultExperiment>")
     out.append("</ssd:SystemStructureDescription>")
     out.append("")
@@ -283,6 +275,4 @@ def read_ssp(path: str | Path) -> tuple[System, zipfile.ZipFile]:
         master = exp.find(f".//{{urn:ligafab:master}}Master")
         if master is not None:
             system.step_size = float(master.get("stepSize"))
-            system.warm_up = float(master.get("warmUp", "0"))
-            system.warm_components = master.get("warmUpComponents", "").split()
     return system, archive

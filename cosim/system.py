@@ -32,7 +32,6 @@ from ligafab.errors import LigafabError
 from .ssp import Component, Connection, Connector, System
 
 LIMBS = (1, 2, 3)
-ROUND_OFF = 1e-15
 SETS = (1, 2, 3, 4)
 MODEL_FILES = {m: f"resources/{m}.fmu" for m in ("Drive", "ThermalActuator", "LinearMotor", "Manipulator")}
 
@@ -165,10 +164,8 @@ def build_system(name: str, mds: dict[str, Any], params: dict[str, dict[str, Any
         for k in SETS:
             ta = ta_name(i, k)
             C.append(Connection(drive_name(i), ports.drive_current[(i, k)], ta, "I"))
-            # +1e-15 (1 fm, 1 fN): the ThermalActuator's round-off (d_free = -4e-22 m at zero
-            # current) must not trip the LinearMotor's ">= 0" input check
-            C.append(Connection(ta, "d_free", lm_name(i), ports.lm_d_free[k], offset=ROUND_OFF))
-            C.append(Connection(ta, "F_blocked", lm_name(i), ports.lm_F_blocked[k], offset=ROUND_OFF))
+            C.append(Connection(ta, "d_free", lm_name(i), ports.lm_d_free[k]))
+            C.append(Connection(ta, "F_blocked", lm_name(i), ports.lm_F_blocked[k]))
             C.append(Connection(lm_name(i), ports.lm_d[k], ta, "d"))
         C.append(Connection(lm_name(i), ports.lm_x, "Manipulator", ports.mp_P[i],
                             factor=-1.0, offset=float(P0)))

@@ -39,7 +39,6 @@ from .system import (LIMBS, MODEL_FILES, SETS, build_system, drive_name, expecte
 
 REPORT_FORMAT = "ligafab.verify/1"
 DEFAULT_STEP = 1e-3          # s, communication step (halving it moves every figure < 0.3 %)
-WARM_UP = 0.25              # s the thermal actuators run before t0 (steady at the t0 currents)
 SETTLE_TIME = 0.3            # s simulated after the last waypoint so the last cycle completes
 WORKSPACE_SAMPLES = 200_000
 WORKSPACE_SEED = 20261213
@@ -592,8 +591,6 @@ def prepare(stage: Stage, work: Path, step: float | None = None,
     stop = stop_path + SETTLE_TIME
     system, ports = build_system(design.name, mds, af.parameters, mech.P0, stop, h,
                                  per_instance={drive_name(i): {"limb": i} for i in LIMBS})
-    system.warm_up = WARM_UP
-    system.warm_components = [ta_name(i, k) for i in LIMBS for k in SETS]
     lm_vars = {vv.name for vv in mds["LinearMotor"].modelVariables if vv.causality == "parameter"}
     for i in LIMBS:
         comp = system.component(lm_name(i))
@@ -605,44 +602,28 @@ def prepare(stage: Stage, work: Path, step: float | None = None,
     return Prepared(stage, ssp_path, ports, fmu_paths, mech, limits, static, h, stop, stop_path, system)
 
 
-def cold_start_variant(prep: Prepared, path: Path, stop: float | None = None) -> Path:
-    """The same system for importers without ligafab's warm-up (Ecos): each slider rests on a
-    rear stop at its start position while the cold actuators heat up, and the run covers the
-    first segment only, which must move every slider forward (away from that stop)."""
-    import copy
-
-    from .ssp import write_ssp
-
-    design = prep.stage.design
-    system = copy.deepcopy(prep.system)
-    system.warm_up, system.warm_components = 0.0, []
-    system.stop_time = float(stop if stop is not None else design.trajectory.durations[0])
-    for i in LIMBS:
-        comp = system.component(lm_name(i))
-        comp.parameters["x_min"] = comp.parameters["x0"]
-    write_ssp(path, system, {MODEL_FILES[m]: prep.fmu_paths[m] for m in MODELS})
-    return path
-
-
 DRIVE_SEQUENCE = 2   # four pairs backward only: under front loading the backward motion needs the lock
+INIT_SWEEPS = 2   # Gauss-Seidel exchanges in initialization mode (the loop settles in two)
 CHAIN = 3   # connections from the drive to the mechanism: Jacobi lags Gauss-Seidel by <= 1 step each
 COMPARE_SIGNALS = ["Manipulator.X", "Manipulator.Y", "Manipulator.Z", "Manipulator.F1", "Manipulator.F2",
                    "Manipulator.F3", "LM_1.x", "LM_2.x", "LM_3.x", "TA_1_2.T_max", "TA_2_1.T_max"]
 
 
-def ecos_comparison(prep: Prepared, path: Path) -> dict:
-    """Run the cold-start variant of the system in Ecos and in ligafab's master (Gauss-Seidel
-    and Jacobi) and compare: the largest difference per signal against the largest change of
-    that signal over one communication step (the coupling error scale of the step). Jacobi
-    coupling (Ecos) lags Gauss-Seidel by up to one step per connection along the chain
-    Drive -> ThermalActuator -> LinearMotor -> Manipulator, so the bound is CHAIN = 3 steps."""
+def ecos_comparison(prep: Prepared) -> dict:
+    """Run the system (the same system.ssp verify runs) in Ecos and in ligafab's master
+    (Gauss-Seidel and Jacobi) and compare: the largest difference per signal against the largest
+    change of that signal over one communication step (the coupling error scale of the step).
+    Both importers exchange the connected values in initialization mode, so the actuators start
+    at the steady state of their t0 currents (start_steady) in both. Jacobi coupling (Ecos) lags
+    Gauss-Seidel by up to one step per connection along the chain Drive -> ThermalActuator ->
+    LinearMotor -> Manipulator, so the bound is CHAIN = 3 steps."""
     from .ecos import ecos_version, run_ecos
     from .master import simulate
 
-    ssp = cold_start_variant(prep, path)
+    ssp = prep.ssp_path
     ecos = run_ecos(ssp, COMPARE_SIGNALS)
-    gs = simulate(ssp, record=COMPARE_SIGNALS)
-    jac = simulate(ssp, record=COMPARE_SIGNALS, algorithm="jacobi")
+    gs = simulate(ssp, record=COMPARE_SIGNALS, init_sweeps=INIT_SWEEPS)
+    jac = simulate(ssp, record=COMPARE_SIGNALS, algorithm="jacobi", init_sweeps=INIT_SWEEPS)
     rows = {}
     for name in COMPARE_SIGNALS:
         e, g, j = ecos[name], gs[name], jac[name]
@@ -652,7 +633,7 @@ def ecos_comparison(prep: Prepared, path: Path) -> dict:
                       "scale": float(np.abs(g).max())}
     ok = all(r["max_abs_ecos_minus_gauss_seidel"] <= CHAIN * r["max_change_per_step"] + 1e-9 * r["scale"]
              for r in rows.values())
-    return {"ssp": path.name, "ecos": ecos_version(), "stop_time": float(ecos.time[-1]),
+    return {"ssp": ssp.name, "ecos": ecos_version(), "stop_time": float(ecos.time[-1]),
             "step_size": prep.step, "within_coupling_error": bool(ok), "signals": rows}
 
 
@@ -675,7 +656,7 @@ def _run_in(stage: Stage, work: Path, step, progress, fmu_overrides, ecos, log, 
     discrete = [f"{lm_name(i)}.{ports.lm_stall}" for i in LIMBS if ports.lm_stall]
     discrete += ["Manipulator.within_limits", "Manipulator.singular"]
     with Master(ssp_path, algorithm="gauss-seidel", expected=expected_variables(ports),
-                init_sweeps=2, discrete=discrete) as master:
+                init_sweeps=INIT_SWEEPS, discrete=discrete) as master:
         try:
             res = master.run(progress=progress, description=f"verify {design.name}")
         except SimulationError as exc:
@@ -725,7 +706,7 @@ def _run_in(stage: Stage, work: Path, step, progress, fmu_overrides, ecos, log, 
 
     comparison = None
     if ecos:
-        comparison = ecos_comparison(prep, work / "system-cold-start.ssp")
+        comparison = ecos_comparison(prep)
         write_text(work / "ecos.json", json.dumps(_round(comparison), indent=1, sort_keys=True) + "\n")
     prov = provenance(stage, fmu_paths, ssp_path, work)
     report = {
@@ -802,6 +783,10 @@ def derive_system_values(design, af):
     for k, (v, unit, src, note) in motor_params[lm_name(1)].items():
         af.set("LinearMotor", k, v, unit, src, note + (" (limb 1; per limb in the .ssv)" if k == "x0" else ""))
     drive_params(design, af, static)
+    # the device is holding its start position at t0: every set's field starts at the steady state
+    # of its t0 drive current (the importer exchanges the drive currents in initialization mode)
+    af.set("ThermalActuator", "start_steady", True, "1", "verify: held start (steady at the t0 currents)",
+           "initial temperature field")
     return mech, limits, P_start, static, motor_params
 
 

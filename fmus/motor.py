@@ -27,6 +27,7 @@ from ligafab.fmus._native import LF_DISCARD, MessageSink
 
 UM = 1e-6
 NSETS = 4
+ROUND_OFF = 1e-15     # m and N: LM_INPUT_ROUND_OFF_M / _N of core.c
 
 _DBL_P = ctypes.POINTER(ctypes.c_double)
 
@@ -192,8 +193,8 @@ def simulate(params: MotorParams, t, d_free, F_blocked, F_load) -> MotorRun:
     for name, arr in (("d_free", df), ("F_blocked", fb)):
         if arr.shape != (n, NSETS):
             raise ValueError(f"{name}: expected shape {(n, NSETS)}, got {arr.shape}")
-        if np.any(arr < 0):
-            raise ValueError(f"{name}: must be >= 0")
+        if np.any(arr < -ROUND_OFF):   # the C core takes -1 fm / -1 fN of round-off as 0
+            raise ValueError(f"{name}: must be >= 0 (down to -{ROUND_OFF:g} is taken as round-off of 0)")
     fl = _array("F_load", F_load)
     fl = np.full(n, float(fl)) if fl.size == 1 else fl.reshape(-1)
     if fl.shape != (n,):

@@ -100,21 +100,35 @@ def test_step_halving_changes_the_figures_by_less_than_one_percent(default_run, 
 
 
 def test_ecos_agrees_with_the_master_within_the_coupling_error(tmp_path):
-    """The default system in Ecos and in ligafab's master, on one SSP file. Ecos has no warm-up,
-    so the file is the cold-start variant (sliders resting on a rear stop at their start while
-    the actuators heat, first segment only: every slider moves forward)."""
+    """The default system.ssp, whole trajectory, in Ecos and in ligafab's master: no warm-up, no
+    variant. Both exchange the connected values in initialization mode, so the actuators start at
+    the steady state of their t0 drive currents (ThermalActuator start_steady) in both."""
     from ligafab.cosim.ecos import run_ecos
     from ligafab.cosim.master import simulate
+    from ligafab.fmus import thermal as th
     path = recipes.default_design_path()
     stage = verify.Stage(design=recipes.load_design(path), design_path=path)
     prep = verify.prepare(stage, tmp_path)
-    ssp = verify.cold_start_variant(prep, tmp_path / "cold.ssp")
-    sig = ["Manipulator.Z", "Manipulator.F1", "LM_1.x", "LM_2.x", "TA_1_2.T_max", "TA_3_1.T_max"]
+    ssp = prep.ssp_path
+    I12 = f"Drive_1.{prep.ports.drive_current[(1, 2)]}"
+    sig = ["Manipulator.Z", "Manipulator.F1", "LM_1.x", "LM_2.x", "TA_1_2.T_max", "TA_3_1.T_max", I12]
     ecos = run_ecos(ssp, sig)
-    gs = simulate(ssp, record=sig)
-    jac = simulate(ssp, record=sig, algorithm="jacobi")
-    assert len(ecos.time) == len(gs.time)
-    assert gs["LM_1.x"][-1] - gs["LM_1.x"][0] > 30e-6       # the sliders really moved
+    gs = simulate(ssp, record=sig, init_sweeps=verify.INIT_SWEEPS)
+    jac = simulate(ssp, record=sig, algorithm="jacobi", init_sweeps=verify.INIT_SWEEPS)
+    assert len(ecos.time) == len(gs.time) and ecos.time[-1] == pytest.approx(prep.stop)
+    assert np.ptp(gs["LM_2.x"]) > 100e-6                    # the sliders really moved
+    # held start in both importers: set 2 of motor 1 carries current at t0, and its peak
+    # temperature there is the steady state of that current (eq 3.2 without the time term)
+    ta = prep.system.component("TA_1_2").parameters
+    vb = th.VBeam(**{k: ta[k] for k in ("L", "w", "h", "beta", "gap", "n_pairs", "n_elements",
+                                        "T_ambient", "conservative", "temperature_dependent", "E")
+                     if k in ta})                 # the others at the FMU's (and VBeam's) defaults
+    I0 = gs[I12][0]
+    assert I0 > 0.1 and ecos[I12][0] == I0
+    T_held = float(th.steady(vb, I0).T_max)
+    assert T_held > 500.0
+    for res in (ecos, gs, jac):
+        assert res["TA_1_2.T_max"][0] == pytest.approx(T_held, rel=1e-9)
     for name in sig:
         e, g, j = ecos[name], gs[name], jac[name]
         scale = np.abs(g).max()

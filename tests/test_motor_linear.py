@@ -238,3 +238,27 @@ def test_bad_input_names_the_argument():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         lm.check(lm.MotorParams())
+
+
+def test_round_off_below_zero_is_an_unpowered_set():
+    """An actuator model's round-off on an unpowered set (d_free = -4e-22 m, the ThermalActuator's
+    field a few ulps below ambient) is a characteristic of 0: same motion as exact zeros, and no
+    offset on the connection is needed. A real negative value is still refused."""
+    p = lm.MotorParams(gap=2 * UM)
+    t = np.arange(5) * 1e-3
+    d = np.zeros((5, 4))
+    d[:, 0] = 2 * UM + H                    # set 1 powered: pushes from half a flank to its root
+    F = K * d
+    tiny = d.copy()
+    tiny[:, 1:] = -4e-22
+    tinyF = F.copy()
+    tinyF[:, 1:] = -4e-22 * K
+    a = lm.simulate(p, t, d, F, 1e-3)
+    b = lm.simulate(p, t, tiny, tinyF, 1e-3)
+    assert a.x[-1] > T / 4                  # it moved
+    for name in ("x", "d", "F_set", "F_avail", "stall", "engaged"):
+        np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
+    bad = d.copy()
+    bad[:, 2] = -1e-12
+    with pytest.raises(ValueError, match="d_free"):
+        lm.simulate(p, t, bad, F, 1e-3)

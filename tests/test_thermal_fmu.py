@@ -106,3 +106,25 @@ def test_unbacked_parameters_warn(fmu, fmpy_logger):
     assert r[-1]["T_max"] > 298.0
     texts = [text for status, text in fmpy_logger if status == 1]
     assert any("gap = 10 um" in t for t in texts) and any("beta = 2 deg" in t for t in texts), texts
+
+
+def test_start_steady_holds_the_steady_state_from_t0(fmu):
+    """start_steady: the field the FMU fixes at exit of initialization mode is the steady state
+    (eq 3.2 without its time term) of the current set in initialization mode, so a held current
+    keeps every output constant from t0 on; the default starts at ambient (a step response)."""
+    vb = th.VBeam()
+    held = th.steady(vb, 0.485, 20e-6)
+    r = run(fmu, 0.02, 1e-3, 0.485, 20e-6, start_steady=True)
+    for name in ("d_free", "F", "T_max", "P"):
+        np.testing.assert_allclose(r[name], float(getattr(held, name)), rtol=1e-9, err_msg=name)
+    cold = run(fmu, 0.02, 1e-3, 0.485, 20e-6)
+    assert cold["T_max"][0] == 298.0 and cold["d_free"][0] == 0.0
+
+
+def test_start_steady_without_a_steady_state_starts_cold_with_a_warning(fmu, fmpy_logger):
+    # the thesis-4.3 beam as plated on the four-layer stack (20 um over a 10 um gap) runs away at
+    # 0.485 A: there is no held state; the field starts at ambient and the transient heats
+    r = run(fmu, 2e-3, 1e-3, 0.485, h=20e-6, gap=10e-6, start_steady=True)
+    assert r["T_max"][0] == 298.0 and r["T_max"][-1] > 400.0
+    texts = [text for status, text in fmpy_logger if status == 1]
+    assert any("start_steady: no steady state at I = 0.485 A" in t for t in texts), texts

@@ -182,3 +182,20 @@ def test_pulsed_drive_at_a_millisecond_step_is_accurate():
                         / np.max(np.abs(getattr(ref, n))) for n in ("d_free", "F", "T_max")))
     assert errs[0] < 5e-3
     assert 3.0 < errs[0] / errs[1] < 5.0
+
+
+@pytest.mark.parametrize("conservative", [True, False])
+def test_cooling_never_goes_below_ambient(conservative):
+    # maximum principle of eq 3.2: the Joule source is never negative and the anchors and the
+    # substrate are at T_ambient, so a field starting at ambient never falls below it; the free
+    # displacement and the blocked force are never negative (the motor sees an unpowered set, not
+    # -4e-22 m of round-off) and are round-off (< 1 fm, < 1 fN) once the field is back at ambient
+    vb = th.VBeam(conservative=conservative)
+    for h, period in ((1e-4, 0.01), (1e-3, 0.05), (5e-2, 0.2)):
+        t = np.arange(0.0, 2.0, h)
+        I = np.where((t // period) % 2 == 0, 0.485, 0.0)
+        I[t > 1.0] = 0.0
+        tr = th.transient(vb, t, I)
+        assert tr.T_max.min() >= vb.T_ambient
+        assert tr.d_free.min() >= 0.0 and tr.F_blocked.min() >= 0.0
+        assert tr.d_free[-1] < 1e-15 and tr.F_blocked[-1] < 1e-15

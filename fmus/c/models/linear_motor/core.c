@@ -9,6 +9,11 @@
 
 #define LM_PI 3.14159265358979323846
 #define LM_DFREE_TINY 1e-9   /* m: below this d_free the thermal stiffness is k_thermal */
+/* Round-off an actuator model may leave on an unpowered set's characteristic (e.g. -4e-22 m from
+ * a field a few ulps below ambient): negative d_free / F_blocked down to -1 fm / -1 fN (1e-6 of an
+ * atomic spacing, 1e-12 of the forces in play) count as 0; anything more negative is an error. */
+#define LM_INPUT_ROUND_OFF_M 1e-15
+#define LM_INPUT_ROUND_OFF_N 1e-15
 
 static const int lm_sign[LM_NSETS] = {+1, +1, -1, -1};
 
@@ -103,12 +108,14 @@ lf_status lm_check_inputs(const lm_inputs *in, const lf_logger *log)
     int k;
 
     for (k = 0; k < LM_NSETS; k++) {
-        if (!isfinite(in->d_free[k]) || in->d_free[k] < 0)
+        if (!isfinite(in->d_free[k]) || in->d_free[k] < -LM_INPUT_ROUND_OFF_M)
             return lf_log(log, LF_ERROR, "LinearMotor input d_free_%d = %g m must be finite and "
-                          ">= 0", k + 1, in->d_free[k]);
-        if (!isfinite(in->F_blocked[k]) || in->F_blocked[k] < 0)
+                          ">= 0 (values down to -%g m are taken as round-off of 0)", k + 1,
+                          in->d_free[k], LM_INPUT_ROUND_OFF_M);
+        if (!isfinite(in->F_blocked[k]) || in->F_blocked[k] < -LM_INPUT_ROUND_OFF_N)
             return lf_log(log, LF_ERROR, "LinearMotor input F_blocked_%d = %g N must be finite and "
-                          ">= 0", k + 1, in->F_blocked[k]);
+                          ">= 0 (values down to -%g N are taken as round-off of 0)", k + 1,
+                          in->F_blocked[k], LM_INPUT_ROUND_OFF_N);
     }
     if (!isfinite(in->F_load))
         return lf_log(log, LF_ERROR, "LinearMotor input F_load = %g N must be finite", in->F_load);
@@ -141,10 +148,11 @@ static lf_status lm_ctx_init(lm_ctx *c, const lm_params *p, const lm_inputs *in,
     c->tan_t = tan(p->theta);
     c->tol = 1e-12 * p->tooth;
     for (k = 0; k < LM_NSETS; k++) {
-        double kth = in->d_free[k] > LM_DFREE_TINY ? in->F_blocked[k] / in->d_free[k] : p->k_thermal;
+        const double Fb = in->F_blocked[k] > 0 ? in->F_blocked[k] : 0.0; /* round-off: 0 */
+        double kth = in->d_free[k] > LM_DFREE_TINY ? Fb / in->d_free[k] : p->k_thermal;
         lm_set *s = &c->set[k];
         s->K = kth + p->k_beam;
-        s->deff = s->K > 0 ? in->F_blocked[k] / s->K : 0.0;
+        s->deff = s->K > 0 ? Fb / s->K : 0.0;
         s->engaged = s->deff > p->gap;
     }
     return LF_OK;

@@ -122,7 +122,7 @@ double lm_deflection_for_travel(double dx, double theta);
  * for values the dissertation does not back (mu >= tan(theta): self-locking teeth). */
 lf_status lm_check(const lm_params *p, const lf_logger *log);
 
-/* Validate inputs (finite, d_free >= 0, F_blocked >= 0). */
+/* Validate inputs (finite, d_free >= 0, F_blocked >= 0; down to -1 fm / -1 fN is round-off of 0). */
 lf_status lm_check_inputs(const lm_inputs *in, const lf_logger *log);
 
 /* Initial state: slider at x0 at rest, engagement from the inputs. */

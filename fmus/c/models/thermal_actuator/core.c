@@ -427,8 +427,23 @@ lf_status ta_solver_step(ta_solver *s, double I, double h, const lf_logger *log)
     if (!(isfinite(h) && h > 0.0))
         return lf_log(log, LF_ERROR, "step h = %g s must be finite and > 0", h);
     memcpy(s->w4, s->T, bytes);
-    if (advance(s, current_density_sq(s, I), h, TA_SPLIT_DEPTH) == 0)
+    if (advance(s, current_density_sq(s, I), h, TA_SPLIT_DEPTH) == 0) {
+        /* Maximum principle of eq 3.2: the Joule source J^2 rho is never negative and the
+         * substrate and the anchors sit at T_ambient, so from a field at or above T_ambient the
+         * exact field never falls below it. A node below it is round-off of the implicit solve or
+         * the undershoot of the extrapolation (2 BE(h/2)^2 - BE(h)) on a stiff decaying mode; it
+         * would give a negative elongation (eqs 3.4, 3.8) and a negative free displacement at zero
+         * current. Project it back. */
+        const double Ta = s->p.T_ambient;
+        int i, warm = 1;
+        for (i = 1; i <= s->n; i++)
+            warm &= s->w4[i] >= Ta;
+        if (warm) /* (a field given below ambient, ta_step, is left to its own physics) */
+            for (i = 1; i <= s->n; i++)
+                if (s->T[i] < Ta)
+                    s->T[i] = Ta;
         return LF_OK;
+    }
     memcpy(s->T, s->w4, bytes);
     return lf_log(log, LF_DISCARD, "step of h = %g s at I = %g A: the implicit solve did not "
                   "converge (thermal runaway: the field passes %g K); state left at the start of "

@@ -2,7 +2,11 @@
  * model.c - ThermalActuator: the lf_model contract (lf_model.h) on top of core.c.
  *
  * State: the half-beam temperature field (ta_solver). Initialization starts from T_ambient
- * everywhere; every step advances the field implicitly (stable for any h) with I held, then the
+ * everywhere or, with start_steady, from the steady state (eq 3.2 without its time term) of the
+ * current I the importer has set when it leaves initialization mode: the device is holding its
+ * position at t0, in any importer, with no warm-up run before t0. Where that current has no steady
+ * state (thermal runaway) the field starts at T_ambient with a warning and the transient shows the
+ * runaway. Every step advances the field implicitly (stable for any h) with I held, then the
  * outputs are recomputed from the field and the current inputs I, d (direct feedthrough of I to
  * P, V and of d to F).
  */
@@ -54,6 +58,18 @@ lf_status lf_model_create(void **state, struct lf_vars *v, const lf_logger *log)
     st = ta_solver_create(&s, &p, log);
     if (s == NULL)
         return LF_ERROR;
+    if (v->start_steady) {
+        if (!isfinite(v->I)) {
+            ta_solver_free(s);
+            return lf_log(log, LF_ERROR, "I = %g A: the current must be finite", v->I);
+        }
+        /* the steady solver's own messages are for a caller who asked for a steady state; here
+         * its failure means "no held state": start cold and say so */
+        if (ta_solver_steady(s, v->I, NULL) != LF_OK)
+            st = lf_worst(st, lf_log(log, LF_WARNING, "start_steady: no steady state at I = %g A "
+                                     "(thermal runaway: Joule heating outgrows the losses); the "
+                                     "field starts at T_ambient = %g K", v->I, p.T_ambient));
+    }
     so = write_outputs(s, v, log);
     if (so >= LF_DISCARD) {
         ta_solver_free(s);

@@ -18,6 +18,7 @@ variables:
   - {name: conservative, type: Boolean, causality: parameter, variability: fixed, start: true, description: "true: d/dx(k(T) dT/dx); false: k(T) d2T/dx2 (the dissertation's element method)"}
   - {name: temperature_dependent, type: Boolean, causality: parameter, variability: fixed, start: true, description: "true: k, alpha, rho from eqs 3.17, 3.18, 3.21; false: constant table 3.1 values"}
   - {name: E, type: Real, causality: parameter, variability: fixed, start: 1.95e+11, unit: Pa, description: "Young's modulus of nickel (table 3.1)"}
+  - {name: start_steady, type: Boolean, causality: parameter, variability: fixed, start: false, description: "true: at exit of initialization mode the field is the steady state of the current I set then (a device holding its position at t0); false: T_ambient everywhere (a cold start)"}
   - {name: I, type: Real, causality: input, variability: continuous, start: 0.0, unit: A, description: "total current through the set"}
   - {name: d, type: Real, causality: input, variability: continuous, start: 0.0, unit: m, description: "imposed yoke displacement"}
   - {name: d_free, type: Real, causality: output, variability: continuous, unit: m, dependencies: [], description: "free yoke displacement (eq 3.10)"}
