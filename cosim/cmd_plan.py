@@ -3,22 +3,35 @@ from __future__ import annotations
 
 import sys
 
-from ligafab.errors import InputError
+from ligafab.errors import InputError, LigafabError
 
 NAME = "plan"
 HELP = "plan a UV-LIGA run: traveler, plating schedule per layer, bath and process rule checks"
 
 
+OPEN_AREAS_HELP = """\
+open areas, per layer, from the first source that states it: (1) --manifest; (2) --open-area
+(only for layers the manifest lacks; naming a layer the manifest states is an error); (3) the
+design's own open_areas, if it states them; (4) the masks drawn from the design (the layout is
+built and the combined GDS measured as `ligafab masks` measures it, without writing a mask set).
+The plan says which source each layer's area came from (terminal and JSON "open_areas_from")."""
+
+
 def add_arguments(parser):
+    import argparse
+    parser.formatter_class = argparse.RawDescriptionHelpFormatter
+    parser.epilog = OPEN_AREAS_HELP
     parser.add_argument("design", nargs="?", help="design YAML (default: the shipped "
-                        "micromanipulator design)")
+                        "micromanipulator design); open areas: see below")
     parser.add_argument("--process", metavar="RECIPE",
                         help="plan a process recipe on its own (open areas from --manifest or "
                              "--open-area)")
     parser.add_argument("--manifest", metavar="PATH",
-                        help="mask manifest.json from `ligafab masks` (open areas and tones)")
+                        help="mask manifest.json from `ligafab masks` (open areas and tones; "
+                             "takes precedence over every other source)")
     parser.add_argument("--open-area", metavar="LAYER=AREA", action="append", default=[],
-                        help="open area of one layer, e.g. L1='0.6 cm^2' (repeatable)")
+                        help="open area of one layer, e.g. L1='0.6 cm^2' (repeatable); overrides "
+                             "the design's open_areas and its drawn masks for that layer")
     parser.add_argument("--json", metavar="FILE", help="write the plan as JSON")
     parser.add_argument("--csv", metavar="FILE", help="write the per-layer schedule as CSV")
     parser.add_argument("--chart", metavar="FILE.png", help="write a schedule chart (PNG)")
@@ -44,6 +57,16 @@ def _parse_open_areas(items):
     return areas
 
 
+def drawn_open_areas(design) -> dict:
+    """Open area (m^2) per process layer of the masks drawn from `design` (ligafab.layout)."""
+    try:
+        from ligafab.layout.masks import open_areas
+    except ModuleNotFoundError as exc:
+        raise LigafabError(f"cannot draw the masks of design {design.name} ({exc}): give "
+                           "--manifest, --open-area or the design's open_areas") from None
+    return {layer: mask["open_area_m2"] for layer, mask in open_areas(design).items()}
+
+
 def run(args) -> int:
     from ligafab.process import planner, recipes
     from ligafab.process.manifest import load_manifest
@@ -62,7 +85,8 @@ def run(args) -> int:
         result = planner.plan_areas(recipes.load_process(args.process), None, manifest, given)
     else:
         design = recipes.load_design(args.design or recipes.default_design_path())
-        result = planner.plan_design(design, manifest, given)
+        result = planner.plan_design(design, manifest, given,
+                                     draw_masks=lambda: drawn_open_areas(design))
     planner.write_outputs(result, args.json, args.csv, args.chart)
     out = sys.stdout
     out.write(planner.plan_table(result))

@@ -1,6 +1,7 @@
 """The mask set of a design: one GDS per mask, a combined GDS, manifest, layer properties, previews.
 
     build(design) -> (DeviceParams, Cell)         write_mask_set(design, out_dir) -> manifest dict
+    open_areas(design) -> {process layer: {"open_area_m2", "tone"}}   (no mask set written)
 
 The whole set is written into a temporary folder next to `out_dir` and swapped in at the end, so
 an existing mask set is replaced whole or not at all. Every output is byte-identical for the same
@@ -74,6 +75,37 @@ def lyp_text(dev) -> str:
     return "\n".join(rows) + "\n"
 
 
+def _write_combined(design, top, lmap, path: Path):
+    """Write the combined GDS to `path` and read it back: (library, written library). Open areas
+    are measured on the written library, i.e. on the geometry snapped to the 1 nm database unit."""
+    from ligafab.layout import writer
+    lib = writer.to_library(top, lmap, name=design.name.upper())
+    writer.write_gds(lib, path)
+    return lib, writer.read_library(path)
+
+
+def _mask_polygons(written, m) -> list:
+    from ligafab.layout import writer
+    return writer.merged(written, m.gds_layer, m.gds_datatype)
+
+
+def _open_area_m2(area_um2: float) -> float:
+    """A mask's open area as the manifest states it (m^2, rounded to 1e-15 m^2 = 1e-3 um^2)."""
+    return round(area_um2 * 1e-12, 15)
+
+
+def open_areas(design, built=None) -> dict:
+    """{process layer: {"open_area_m2": ..., "tone": ...}} of the design's masks, measured as the
+    manifest of `write_mask_set` states them (same written geometry, same area); only the combined
+    GDS is written, to a temporary file, and no mask set, preview or DRC report is made."""
+    from ligafab.layout import writer
+    dev, top = built or build(design)
+    with tempfile.TemporaryDirectory(prefix="ligafab-open-areas-") as tmp:
+        _, written = _write_combined(design, top, layer_map(dev), Path(tmp) / "combined.gds")
+    return {m.name: {"open_area_m2": _open_area_m2(writer.polygon_area(_mask_polygons(written, m))),
+                     "tone": m.tone} for m in dev.layers}
+
+
 def write_into(design, folder: Path, run_drc: bool = True, built=None, deck=None) -> dict:
     """Write the complete set into an existing empty folder; returns the manifest."""
     from ligafab.layout import writer
@@ -81,22 +113,19 @@ def write_into(design, folder: Path, run_drc: bool = True, built=None, deck=None
     lmap = layer_map(dev)
     name = design.name
     combined = folder / f"{name}.gds"
-    lib = writer.to_library(top, lmap, name=name.upper())
-    writer.write_gds(lib, combined)
-    written = writer.read_library(combined)       # areas of the snapped, written geometry
+    lib, written = _write_combined(design, top, lmap, combined)
     half = dev.die.size / 2
     masks = []
     for m in dev.layers:
         path = folder / f"{name}-{m.name}.gds"
         writer.write_gds(writer.to_library(top, lmap, only=m.name, name=f"{name}-{m.name}".upper()),
                          path)
-        polys = writer.merged(written, m.gds_layer, m.gds_datatype)
-        area, dens, edges = writer.area_and_density(polys, half, TILE)
+        area, dens, edges = writer.area_and_density(_mask_polygons(written, m), half, TILE)
         masks.append({
             "name": f"{name}-{m.name}", "process_layer": m.name, "file": path.name,
             "gds_layer": m.gds_layer, "gds_datatype": m.gds_datatype, "resist": m.resist,
             "tone": m.tone, "field": "dark" if m.tone == "digitized data clear" else "clear",
-            "open_area_m2": round(area * 1e-12, 15),
+            "open_area_m2": _open_area_m2(area),
             "density": {"tile_m": TILE * 1e-6, "nx": len(edges) - 1, "ny": len(edges) - 1,
                         "origin_m": [-half * 1e-6, -half * 1e-6],
                         "min": round(float(dens.min()), 6), "max": round(float(dens.max()), 6),

@@ -72,13 +72,18 @@ def merged(lib: gdstk.Library, layer: int, datatype: int) -> list:
     return gdstk.boolean(polys, [], "or", precision=1e-3, layer=layer, datatype=datatype)
 
 
+def polygon_area(polys: list) -> float:
+    """Exact area (um^2) of unioned (non-overlapping) polygons: the open area of a mask."""
+    return float(sum(p.area() for p in polys))
+
+
 def area_and_density(polys: list, half: float, tile: float) -> tuple:
     """Exact area (um^2) of unioned polygons and the fraction covered per tile.
 
     The die spans [-half, half]^2; tiles of `tile` um from the lower-left corner (the last row and
     column may be narrower). Returns (area, density rows bottom-up, tile edges).
     """
-    area = float(sum(p.area() for p in polys))
+    area = polygon_area(polys)
     edges = list(np.arange(-half, half, tile)) + [half]
     if edges[-1] - edges[-2] < 1e-6:
         edges.pop(-2)

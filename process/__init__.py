@@ -1,8 +1,11 @@
 """ligafab.process: recipe and design loading (units via pint), traveler, plating, stress, rules.
 
     from ligafab.process import load_design, plan_design
+    from ligafab.process.manifest import load_manifest
     design = load_design(default_design_path())
-    result = plan_design(design)            # or plan(process, {"L1": 6e-5, ...}) with m^2
+    result = plan_design(design, load_manifest("masks/manifest.json"))
+    # or plan_design(design, draw_masks=lambda: {...}) (the default design states no open areas:
+    # `ligafab plan` draws its masks), or plan(process, {"L1": 6e-5, ...}) with m^2
 
 Modules: recipes (loader), schema (JSON Schema), plating (schedule), faraday, chemistry (bath),
 stress (eqs 2.1-2.3), rules (findings), traveler (run card), planner (plan + writers),

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ligafab import atomic
+from ligafab.errors import InputError
 from ligafab.process.findings import Finding, worst
 from ligafab.process.plating import Schedule, plating_schedule
 from ligafab.process.rules import check_process
@@ -31,7 +32,8 @@ class Plan:
     traveler: tuple
     findings: tuple
     stress: tuple                 # (StressTest, StripResult) pairs
-    open_area_source: str         # "design open_areas", "mask manifest ...", "given"
+    open_area_source: str         # "mask manifest ...", "--open-area", "design open_areas",
+                                  # "masks drawn from the design", or "label (layers); ..." mixed
     design_name: str | None = None
 
     @property
@@ -58,28 +60,71 @@ def plan(process, open_areas: dict, *, mask_tones: dict | None = None,
                 tuple(recipe_stress_tests(process)), open_area_source, design_name)
 
 
-def plan_design(design, manifest=None, extra_open_areas: dict | None = None) -> Plan:
-    """Plan a loaded design with its own open areas, or those of a mask manifest; entries of
-    `extra_open_areas` (m^2 by layer) override either."""
-    return plan_areas(design.process, design, manifest, extra_open_areas)
+def plan_design(design, manifest=None, extra_open_areas: dict | None = None,
+                draw_masks=None) -> Plan:
+    """Plan a loaded design; open areas as in `plan_areas`."""
+    return plan_areas(design.process, design, manifest, extra_open_areas, draw_masks)
 
 
-def plan_areas(process, design=None, manifest=None, extra_open_areas: dict | None = None) -> Plan:
-    """Plan `process` with open areas from a manifest, else the design, then `extra_open_areas`."""
+DRAWN = "masks drawn from the design"
+
+
+def plan_areas(process, design=None, manifest=None, extra_open_areas: dict | None = None,
+               draw_masks=None) -> Plan:
+    """Plan `process`; each layer's open area (m^2) comes from the first of these that states it:
+    1. the mask manifest (`manifest`, from `ligafab masks`),
+    2. `extra_open_areas` (--open-area), only for layers the manifest does not state (a layer in
+       both is an InputError rather than a silently unused value),
+    3. the design's own `open_areas`,
+    4. `draw_masks()` -> {layer: m^2}: the masks drawn from the design, called only when a layer
+       is still missing. The caller (cosim) composes the layout; process never imports it.
+    Mask tones come from the manifest only."""
+    given = dict(extra_open_areas or {})
+    if manifest is not None:
+        both = sorted(set(given) & set(manifest.open_areas))
+        if both:
+            raise InputError(f"--open-area {', '.join(both)} is also stated by the mask manifest "
+                             f"{manifest.path}, which takes precedence", file="command line",
+                             field="--open-area", allowed="only layers the manifest lacks "
+                             "(or no --manifest)")
+    sources = []
+    if manifest is not None:
+        sources.append((f"mask manifest {manifest.path}", manifest.open_areas))
+    sources.append(("--open-area", given))
+    if design is not None and design.open_areas is not None:
+        sources.append(("design open_areas", design.open_areas))
+    names = [layer.name for layer in process.layers]
+    if draw_masks is not None and any(all(n not in a for _, a in sources) for n in names):
+        sources.append((DRAWN, draw_masks()))
+    areas, used = {}, {}
+    for label, given_areas in sources:
+        for name, value in given_areas.items():
+            if name not in areas:
+                areas[name] = value
+                if name in names:
+                    used.setdefault(label, []).append(name)
+    origin = _origin(used, names)
     line = None
     if manifest is not None:
-        areas, origin, source = manifest.open_areas, f"mask manifest {manifest.path}", manifest.path
+        source = manifest.path
     elif design is not None:
-        areas, origin, source = design.open_areas, "design open_areas", design.source_path
+        source = design.source_path
         line = design.line_of("open_areas") if design.open_areas is not None else design.line_of()
     else:
-        areas, origin, source = None, "--open-area", None
-    if extra_open_areas:
-        areas = {**(areas or {}), **extra_open_areas}
-        origin += " and --open-area"
-    return plan(process, areas, mask_tones=manifest.tones if manifest else None,
+        source = None
+    return plan(process, areas or None, mask_tones=manifest.tones if manifest else None,
                 manifest_file=manifest.path if manifest else None, open_area_source=origin,
                 design_name=design.name if design else None, source=source, source_line=line)
+
+
+def _origin(used: dict, names: list) -> str:
+    """The source label when one source gave every layer, else "label (L1, L2); ..."."""
+    if not used:
+        return "none"
+    if len(used) == 1:
+        return next(iter(used))
+    return "; ".join(f"{label} ({', '.join(sorted(layers, key=names.index))})"
+                     for label, layers in used.items())
 
 
 # ------------------------------------------------------------------------------------- document

@@ -413,8 +413,8 @@ DESIGN = Section("Design", [
     Field("trajectory", TRAJECTORY, **_OPT),
     Field("supply", SUPPLY, **_OPT),
     Field("targets", TARGETS, **_OPT),
-    Field("open_areas", MapOf(_amount("area")), "clear area per mask until masks are generated",
-          **_OPT),
+    Field("open_areas", MapOf(_amount("area")), "clear area per mask; when stated, `ligafab "
+          "plan` uses it instead of measuring the masks drawn from the design", **_OPT),
     Field("metrology", METROLOGY, **_OPT),
 ], "A device design and the name of its process recipe.", extra_attributes=("source_path",
                                                                           "process_name"))

@@ -50,6 +50,50 @@ def test_plan_with_manifest(tmp_path, capsys):
     assert all(row["open_area_cm2"] == 1.0 for row in doc["layers"])
 
 
+def test_plan_measures_the_masks_drawn_from_the_default_design(tmp_path, capsys):
+    """No --manifest, no --open-area, a design without open_areas: the plan's areas are those
+    that `ligafab masks` writes to its manifest (an independent path through the GDS writer)."""
+    code, _, _ = run(["masks", "--out", str(tmp_path / "masks"), "--no-drc"], capsys)
+    assert code == 0
+    manifest = json.loads((tmp_path / "masks" / "manifest.json").read_text())
+    areas = {m["process_layer"]: m["open_area_m2"] for m in manifest["masks"]}
+    code, out, err = run(["plan", "--json", str(tmp_path / "p.json")], capsys)
+    assert code == 0 and err == "" and "(open areas: masks drawn from the design)" in out
+    doc = json.loads((tmp_path / "p.json").read_text())
+    assert doc["open_areas_from"] == "masks drawn from the design"
+    rows = {row["name"]: row for row in doc["layers"]}
+    assert sorted(rows) == sorted(areas) == ["L1", "L2", "L3", "L4"]
+    for name, area in areas.items():
+        assert rows[name]["open_area_cm2"] == pytest.approx(area * 1e4, rel=1e-9)
+    # Faraday current I = j A: the recipe's 50 A/m^2 on the L2 open area (no thieves or fixtures,
+    # stress strip on its own channel), e.g. 0.45 cm^2 -> 2.25 mA
+    assert rows["L2"]["current_A"] == pytest.approx(50.0 * areas["L2"], rel=1e-9)
+    assert 1e-5 < areas["L2"] < 1.8e-4   # measured, not the stale 1.8 cm^2 once stated by hand
+
+
+def test_plan_open_area_precedence(tmp_path, capsys):
+    from process_support import design_with_open_areas
+    manifest = tmp_path / "manifest.json"
+    manifest.write_text(json.dumps({"masks": [
+        {"process_layer": n, "open_area_m2": 1e-4} for n in ("L1", "L2", "L3", "L4")]}))
+    stated = str(design_with_open_areas(tmp_path))   # L1..L4 = 0.60, 1.80, 0.12, 0.35 cm^2
+
+    def plan(*args):
+        code, out, err = run(["plan", *args, "--json", str(tmp_path / "p.json")], capsys)
+        assert code == 0 and err == ""
+        doc = json.loads((tmp_path / "p.json").read_text())
+        return doc["open_areas_from"], [row["open_area_cm2"] for row in doc["layers"]]
+
+    assert plan(stated) == ("design open_areas", [0.6, 1.8, 0.12, 0.35])
+    assert plan(stated, "--manifest", str(manifest)) == (f"mask manifest {manifest}", [1.0] * 4)
+    assert plan(stated, "--open-area", "L2=0.5 cm^2") == (
+        "--open-area (L2); design open_areas (L1, L3, L4)", [0.6, 0.5, 0.12, 0.35])
+    source, areas = plan("--open-area", "L3=2 cm^2")
+    assert source == "--open-area (L3); masks drawn from the design (L1, L2, L4)" and areas[2] == 2
+    code, _, err = run(["plan", "--manifest", str(manifest), "--open-area", "L2=1 cm^2"], capsys)
+    assert code == 2 and "--open-area" in err and "L2" in err and len(err.splitlines()) == 1
+
+
 def test_plan_process_alone_and_su8_fails(capsys):
     code, out, _ = run(["plan", "--process", str(ROOT / "process" / "su8-2layer.yaml"),
                         "--open-area", "L1=1 cm^2", "--open-area", "L2=2 cm^2"], capsys)

@@ -10,11 +10,12 @@ from hypothesis import strategies as st
 from ligafab.errors import InputError, LigafabError
 from ligafab.process.planner import plan, plan_document
 from ligafab.process.recipes import parse_design, parse_process
+from process_support import design_text_with_open_areas
 
 ROOT = Path(__file__).resolve().parents[1] / "recipes"
 PROCESS_TEXTS = [p.read_text() for p in sorted((ROOT / "process").glob("*.yaml"))]
 PROCESS_DOCS = [yaml.safe_load(t) for t in PROCESS_TEXTS]
-DESIGN_TEXT = (ROOT / "designs" / "micromanipulator.yaml").read_text()
+DESIGN_TEXT = design_text_with_open_areas()   # the default design + an open_areas block to mutate
 DESIGN_DOC = yaml.safe_load(DESIGN_TEXT)
 BASE_PROCESS = parse_process(PROCESS_TEXTS[[d["name"] for d in PROCESS_DOCS].index("uv-liga-4layer")])
 

@@ -9,6 +9,7 @@ from ligafab.errors import InputError
 from ligafab.process.manifest import load_manifest
 from ligafab.process.planner import plan, plan_csv, plan_design, plan_json
 from ligafab.process.recipes import default_design_path, load_design, load_process
+from process_support import AREAS, design_with_open_areas
 
 FOUR = Path(__file__).resolve().parents[1] / "recipes" / "process" / "uv-liga-4layer.yaml"
 
@@ -30,9 +31,6 @@ def _recipe_copy(tmp_path, mutate):
     return load_process(path)
 
 
-AREAS = {"L1": 0.6e-4, "L2": 1.8e-4, "L3": 0.12e-4, "L4": 0.35e-4}
-
-
 def test_independent_faraday_matches_the_dissertation_numbers():
     assert faraday_minutes(20, 50, 0.97) == pytest.approx(201.3, abs=0.05)
     assert 1 / faraday_minutes(1, 50, 1.0) == pytest.approx(0.1024, abs=5e-5)
@@ -51,8 +49,9 @@ def test_schedule_without_overplate(tmp_path):
         pytest.approx([10e-6, 20e-6, 5e-6, 20e-6])
 
 
-def test_schedule_with_overplate_default_design():
-    result = plan_design(load_design(default_design_path()))
+def test_schedule_with_overplate_default_design(tmp_path):
+    result = plan_design(load_design(design_with_open_areas(tmp_path)))
+    assert result.open_area_source == "design open_areas"
     overplate = {"L1": 1, "L2": 2, "L3": 1, "L4": 2}
     for row, target in zip(result.layers, (10, 20, 5, 20)):
         plated = target + overplate[row.name]
@@ -115,10 +114,10 @@ def test_manifest_open_areas_and_tones(tmp_path):
             load_manifest(path)
 
 
-def test_json_is_byte_identical_and_has_the_required_fields():
-    design = load_design(default_design_path())
-    first, second = plan_json(plan_design(design)), plan_json(plan_design(load_design(
-        default_design_path())))
+def test_json_is_byte_identical_and_has_the_required_fields(tmp_path):
+    path = design_with_open_areas(tmp_path)
+    first, second = plan_json(plan_design(load_design(path))), plan_json(plan_design(load_design(
+        path)))
     assert first == second
     doc = json.loads(first)
     required = {"name", "thickness_um", "plated_thickness_um", "current_density_A_per_m2",
@@ -131,14 +130,14 @@ def test_json_is_byte_identical_and_has_the_required_fields():
     assert doc["traveler"][0]["stage"] == "bath"
 
 
-def test_csv_has_one_row_per_layer():
-    lines = plan_csv(plan_design(load_design(default_design_path()))).splitlines()
+def test_csv_has_one_row_per_layer(tmp_path):
+    lines = plan_csv(plan_design(load_design(design_with_open_areas(tmp_path)))).splitlines()
     assert lines[0].startswith("name,thickness_um,plated_thickness_um")
     assert [line.split(",")[0] for line in lines[1:]] == ["L1", "L2", "L3", "L4"]
 
 
-def test_traveler_order_and_plating_out():
-    result = plan_design(load_design(default_design_path()))
+def test_traveler_order_and_plating_out(tmp_path):
+    result = plan_design(load_design(design_with_open_areas(tmp_path)))
     ops = [step.operation for step in result.traveler]
     assert ops[1].startswith("plate out the fresh bath")
     params = dict(result.traveler[1].parameters)

@@ -13,6 +13,7 @@ from ligafab.errors import InputError
 from ligafab.process import recipes, schema
 from ligafab.process.recipes import (default_design_path, line_of, load_design, load_process,
                                      shipped_process_path)
+from process_support import AREAS, design_text_with_open_areas, design_with_open_areas
 
 ROOT = Path(__file__).resolve().parents[1] / "recipes"
 FOUR = ROOT / "process" / "uv-liga-4layer.yaml"
@@ -32,7 +33,7 @@ def test_default_design_values_in_si():
     die_mm = re.search(r"^die:\n  size: ([\d.]+) mm", default_design_path().read_text(), re.M)
     assert d.die.size == pytest.approx(float(die_mm.group(1)) * 1e-3)
     assert d.motor.tooth_angle == pytest.approx(math.radians(30))
-    assert d.open_areas == {"L1": 0.6e-4, "L2": 1.8e-4, "L3": 0.12e-4, "L4": 0.35e-4}
+    assert d.open_areas is None            # `ligafab plan` measures the masks drawn from it
     assert d.metrology is None
     assert d.process_name == "uv-liga-4layer"
 
@@ -157,8 +158,13 @@ def test_missing_file_and_folder(tmp_path):
         load_process(tmp_path)
 
 
+def test_design_open_areas_in_si(tmp_path):
+    d = load_design(design_with_open_areas(tmp_path))
+    assert d.open_areas == AREAS   # 0.60 / 1.80 / 0.12 / 0.35 cm^2 as written
+
+
 def test_design_errors(tmp_path):
-    base = default_design_path().read_text()
+    base = design_text_with_open_areas()
     err = _error(tmp_path, base.replace("process: uv-liga-4layer", "process: nothing-here"),
                  "d.yaml", load_design)
     assert err.field == "process" and "uv-liga-4layer" in str(err)
@@ -180,7 +186,7 @@ def test_design_errors(tmp_path):
 
 def test_optional_design_sections(tmp_path):
     base = default_design_path().read_text()
-    text = base.split("# Until the mask layout")[0] + \
+    text = base.rstrip("\n") + "\n" + \
         "metrology:\n  thickness: {L2: 19.4 um}\n  width_bias: -0.6 um\n"
     (tmp_path / "d.yaml").write_text(text)
     d = load_design(tmp_path / "d.yaml")

@@ -5,11 +5,11 @@ import pytest
 import yaml
 
 from ligafab.process.planner import plan, plan_design
-from ligafab.process.recipes import default_design_path, load_design, load_process
+from ligafab.process.recipes import load_design, load_process
+from process_support import AREAS, design_with_open_areas
 
 RECIPES = Path(__file__).resolve().parents[1] / "recipes" / "process"
 FOUR = RECIPES / "uv-liga-4layer.yaml"
-AREAS = {"L1": 0.6e-4, "L2": 1.8e-4, "L3": 0.12e-4, "L4": 0.35e-4}
 
 
 def _plan(tmp_path, mutate, source=FOUR, areas=AREAS, **kw):
@@ -33,8 +33,8 @@ def _assert_names_line(finding, path, text):
     assert text in path.read_text().splitlines()[finding.line - 1]
 
 
-def test_default_recipe_findings_are_what_an_engineer_expects():
-    result = plan_design(load_design(default_design_path()))
+def test_default_recipe_findings_are_what_an_engineer_expects(tmp_path):
+    result = plan_design(load_design(design_with_open_areas(tmp_path)))
     not_info = {(f.rule, f.severity) for f in result.findings if f.severity != "info"}
     assert not_info == {("bath.current_density.vendor_window", "warning"),
                         ("bath.halide", "warning")}
