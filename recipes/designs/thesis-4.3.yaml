@@ -106,9 +106,3 @@ targets:
   workspace_pi: 0.001
   reachable_points: [[0 um, 0 um, 200 um], [0 um, 0 um, 500 um], [100 um, 100 um, 500 um], [100 um, 100 um, 200 um]]
 
-# Until the mask layout lands, a design may state each mask's open area (clear area on the wafer).
-open_areas:
-  L1: 0.60 cm^2
-  L2: 1.80 cm^2
-  L3: 0.12 cm^2
-  L4: 0.35 cm^2
