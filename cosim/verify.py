@@ -217,6 +217,30 @@ def limits_of(params: dict) -> Any:
     return mp.Limits(**{k: params[k] for k in keys if k in params})
 
 
+COOL_STEP = 1e-4     # s, time step of the cooling transient (the slowest mode is ~10 ms, eq 3.22)
+
+
+def cool_time(vb, I: float, gap: float, t_max: float = 1.0) -> float | None:
+    """Time a set released from the steady state at current I (its state at the tooth root) takes
+    at 0 A until its free displacement is below the engagement gap: its tip is then back above the
+    tooth-tip line and clear of the tooth (ThermalActuator transient, eq 3.2 with its time term).
+    None when it does not cool below the gap within t_max."""
+    from ligafab.fmus import thermal
+
+    _, T0 = thermal.profile(vb, I)
+    t = np.arange(0.0, t_max + COOL_STEP / 2, COOL_STEP)
+    tr = thermal.transient(vb, t, 0.0, T0=T0)
+    below = np.nonzero(tr.d_free < gap)[0]
+    if below.size == 0:
+        return None
+    k = int(below[0])
+    if k == 0:
+        return 0.0
+    # linear interpolation of d_free between the samples around the crossing
+    d0, d1 = float(tr.d_free[k - 1]), float(tr.d_free[k])
+    return float(t[k - 1] + (d0 - gap) / (d0 - d1) * (t[k] - t[k - 1]))
+
+
 def static_actuator(design, af) -> dict:
     """Steady-state figures of one actuator set at the drive current (ThermalActuator Python API):
     what a designer checks first, and the reason behind a thermal failure."""
@@ -240,6 +264,8 @@ def static_actuator(design, af) -> dict:
             out.update(runaway=True, message=str(exc))
         gap = float(design.motor.engagement_gap)
         out["contact_current"] = contact_current(vb, gap, I)
+        if not out["runaway"]:
+            out["cool_time"] = cool_time(vb, I, gap)
         # drive levels from the steady characteristic (one side of a set) and the largest
         # slider force of the required path (manipulator API, eqs 3.42-3.76)
         try:
@@ -839,5 +865,9 @@ def drive_params(design, af, static: dict) -> None:
                "derived: lock_contact_current (no-load first flank contact)", "lock-role contact level")
     af.set("Drive", "exponent", 2.0, "1", "verify: triangular Joule power (d_free ~ I^2)",
            "signal law I = I_m L^(1/2)")
+    if static.get("cool_time") is not None:
+        af.set("Drive", "rest_time", float(static["cool_time"]), "s",
+               "derived: cool_time (ThermalActuator transient at 0 A from the drive current's steady "
+               "state until d_free < engagement gap)", "a released driver stays at 0 A this long")
     af.set("Drive", "sequence", DRIVE_SEQUENCE, "1", "verify: ch. 5.2.1 (lock motion backward)",
            "forward with sets 1-2, backward with all four: the forward sets lock against the load")

@@ -45,7 +45,7 @@ class _CParams(ctypes.Structure):
                 ("accel", ctypes.c_double), ("mech", _CMech), ("limb", ctypes.c_int),
                 ("tooth", ctypes.c_double), ("I_m", ctypes.c_double), ("I_c", ctypes.c_double),
                 ("I_c_lock", ctypes.c_double), ("exponent", ctypes.c_double), ("lock_delay", ctypes.c_double),
-                ("sequence", ctypes.c_int)]
+                ("sequence", ctypes.c_int), ("rest_time", ctypes.c_double)]
 
 
 @dataclass(frozen=True)
@@ -63,6 +63,7 @@ class DriveParams:
     exponent: float = 2.0        # I = I_m L^(1/n): 1 triangular currents, 2 triangular power
     lock_delay: float = 0.25     # cycles a lock set waits after its seat (clipped to duty - 1/2)
     sequence: str = "four_pairs_backward"
+    rest_time: float = 0.0       # s a released driver stays at 0 A before its next approach
 
     def _c(self) -> _CParams:
         wp = np.asarray(self.waypoints, dtype=float)
@@ -78,7 +79,7 @@ class DriveParams:
             raise ValueError(f"sequence = {self.sequence!r}: allowed {sorted(SEQUENCES)}")
         if not isinstance(self.limb, int) or isinstance(self.limb, bool):
             raise ValueError(f"limb = {self.limb!r}: must be 1, 2 or 3")
-        for name in ("acceleration", "tooth", "I_m", "I_c", "exponent", "lock_delay"):
+        for name in ("acceleration", "tooth", "I_m", "I_c", "exponent", "lock_delay", "rest_time"):
             if not isinstance(getattr(self, name), (int, float)):
                 raise ValueError(f"{name} = {getattr(self, name)!r}: must be a number")
         p = _CParams()
@@ -99,6 +100,7 @@ class DriveParams:
         p.exponent = float(self.exponent)
         p.lock_delay = float(self.lock_delay)
         p.sequence = SEQUENCES[self.sequence]
+        p.rest_time = float(self.rest_time)
         return p
 
 
@@ -123,7 +125,8 @@ def _lib() -> ctypes.CDLL:
     lib.dr_currents_batch.restype = ctypes.c_int
     lib.dr_currents_batch.argtypes = [ctypes.c_size_t, _DBL_P, _INT_P, ctypes.c_double,
                                       ctypes.c_double, ctypes.c_double, ctypes.c_double,
-                                      ctypes.c_double, ctypes.c_int, _DBL_P, ctypes.c_void_p]
+                                      ctypes.c_double, ctypes.c_double, ctypes.c_int, _DBL_P,
+                                      ctypes.c_void_p]
     lib.dr_evaluate.restype = ctypes.c_int
     lib.dr_evaluate.argtypes = [ctypes.POINTER(_CParams), ctypes.c_size_t, _DBL_P, _DBL_P, _INT_P,
                                 ctypes.c_void_p]
@@ -171,10 +174,11 @@ def frequency(v, tooth: float):
 
 
 def currents(psi, I_m: float, I_c: float, sequence: str = "four_pairs", direction=None,
-             exponent: float = 1.0, lock_delay: float = 0.25, I_c_lock: float | None = None
-             ) -> np.ndarray:
+             exponent: float = 1.0, lock_delay: float = 0.25, I_c_lock: float | None = None,
+             rest: float = 0.0) -> np.ndarray:
     """The four set currents (n, 4) at cycle phases psi (see the module docstring); direction
-    (+1 / -1, scalar or per point) chooses the driving and the locking sets."""
+    (+1 / -1, scalar or per point) chooses the driving and the locking sets; `rest` (cycles) is how
+    long a released driver stays at 0 A before its approach to first contact (at most 3/4 of it)."""
     if sequence not in SEQUENCES:
         raise ValueError(f"sequence = {sequence!r}: allowed {sorted(SEQUENCES)}")
     p = np.ascontiguousarray(np.asarray(psi, dtype=float).reshape(-1))
@@ -184,7 +188,8 @@ def currents(psi, I_m: float, I_c: float, sequence: str = "four_pairs", directio
     out = np.empty((p.size, 4))
     _call("dr_currents_batch", p.size, p.ctypes.data_as(_DBL_P),
           None if d is None else d.ctypes.data_as(_INT_P), _num("I_m", I_m), _num("I_c", I_c),
-          _num("I_c_lock", I_c if I_c_lock is None else I_c_lock), _num("exponent", exponent), _num("lock_delay", lock_delay), SEQUENCES[sequence],
+          _num("I_c_lock", I_c if I_c_lock is None else I_c_lock), _num("exponent", exponent),
+          _num("lock_delay", lock_delay), _num("rest", rest), SEQUENCES[sequence],
           out.ctypes.data_as(_DBL_P))
     return out
 

@@ -184,3 +184,52 @@ def test_plot(path_3_6_2, tmp_path):
     fig = dr.plot(sig)
     fig.savefig(tmp_path / "drive.png")
     assert (tmp_path / "drive.png").stat().st_size > 1000
+
+
+def test_a_released_driver_rests_at_0_A_and_meets_first_contact_on_time():
+    """rest: a driver stays at 0 A for `rest` cycles after its restart, then ramps to the contact
+    level and reaches it at the instant eqs 5.2-5.4 give; from first contact on (the part that
+    moves the slider) the signal is the thesis's triangle, so duty, phase and hand-over instants
+    do not change. At most 3/4 of the approach is spent resting."""
+    I_m, I_c = 0.485, 0.2
+    duty, _ = dr.ideal_duty_phase(I_m, I_c)
+    Lc = I_c / I_m
+    cD = Lc * duty                       # approach of set 1: u = psi + cD in [0, cD) below contact
+    psi = np.linspace(-cD, 3.0 - cD, 30001)
+    plain = dr.currents(psi, I_m, I_c, "two_pairs", exponent=1.0)
+    rest = 0.3 * cD
+    I = dr.currents(psi, I_m, I_c, "two_pairs", exponent=1.0, rest=rest)
+    u = np.mod(psi + cD, 1.0)
+    resting = u < rest
+    assert resting.any() and np.all(I[resting, 0] == 0.0)
+    approach = (u >= rest) & (u < cD)
+    np.testing.assert_allclose(I[approach, 0], I_c * (u[approach] - rest) / (cD - rest), rtol=1e-12,
+                               atol=1e-15)
+    contact = u >= cD
+    np.testing.assert_allclose(I[contact, 0], plain[contact, 0], rtol=1e-12, atol=1e-15)
+    # set 2 is set 1 half a cycle later
+    I2 = dr.currents(psi + 0.5, I_m, I_c, "two_pairs", exponent=1.0, rest=rest)
+    np.testing.assert_allclose(I2[:, 0], I[:, 1], rtol=1e-12, atol=1e-15)
+    # a rest longer than the approach is clipped to 3/4 of it
+    big = dr.currents(psi, I_m, I_c, "two_pairs", exponent=1.0, rest=5.0)
+    assert np.all(big[u < 0.75 * cD - 1e-9, 0] == 0.0)
+    assert np.all(big[(u > 0.75 * cD + 1e-9) & (u < cD), 0] > 0.0)
+    with pytest.raises(ValueError, match="rest"):
+        dr.currents(psi, I_m, I_c, rest=-0.1)
+
+
+def test_rest_time_is_taken_at_the_drive_frequency(path_3_6_2):
+    # DriveParams.rest_time (s) is rest = rest_time f cycles at the commanded drive frequency
+    t, _ = path_3_6_2
+    base = dr.DriveParams()
+    sig = dr.signals(base, t)
+    rest_time = 0.02
+    rested = dr.signals(dr.DriveParams(rest_time=rest_time), t)
+    duty, _ = dr.ideal_duty_phase(base.I_m, base.I_c, base.exponent)
+    for k in range(len(t)):
+        expect = dr.currents([sig.psi[k]], base.I_m, base.I_c, base.sequence, [sig.direction[k] or 1],
+                             base.exponent, base.lock_delay, base.I_c_lock,
+                             rest=rest_time * sig.f_drive[k])
+        if sig.direction[k] != 0:
+            np.testing.assert_allclose(rested.I[k], expect[0], rtol=1e-12, atol=1e-15)
+    assert np.abs(rested.I - sig.I).max() > 0.1       # it does change the released sets

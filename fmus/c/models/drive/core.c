@@ -66,10 +66,16 @@ lf_status dr_ideal(double I_m, double I_c, double exponent, double *duty, double
 
 double dr_frequency(double v, double tooth) { return fabs(v) / tooth; }
 
-/* Base triangle: rises 0 -> 1 over [0, D), falls over [D, 1). */
-static double dr_tri(double u, double D)
+/* Driver signal: the base triangle, rising 0 -> 1 over [0, D) with the slope s of eqs 5.1-5.4 and
+ * falling over [D, 1), except that over [0, u0) of the approach [0, cD) (the level below first
+ * contact L_c: no force on the slider) the set stays at 0 A and then ramps to L_c by u = cD: it
+ * reaches first contact at the instant eqs 5.2-5.4 give, and from there on the signal is the
+ * triangle. u0 = 0 is the function generator's triangle of figs 5.6-5.7. */
+static double dr_tri(double u, double D, double cD, double u0)
 {
     u -= floor(u);
+    if (u < u0) return 0.0;
+    if (u < cD) return cD / D * (u - u0) / (cD - u0);
     if (u < D) return u / D;
     if (D >= 1) return 1.0;
     return (1 - u) / (1 - D);
@@ -84,7 +90,7 @@ static double dr_lock(double u, double D, double delay)
 }
 
 void dr_currents(double psi, double I_m, double I_c, double I_c_lock, double exponent,
-                 double lock_delay, int sequence, int dir, double I[4])
+                 double lock_delay, double rest, int sequence, int dir, double I[4])
 {
     double Lc = pow(I_c / I_m, exponent), Ll = pow(I_c_lock / I_m, exponent);
     double D = 1.0 / (2.0 * (1.0 - Lc)), Dl = 1.0 / (2.0 * (1.0 - Ll));
@@ -95,19 +101,23 @@ void dr_currents(double psi, double I_m, double I_c, double I_c_lock, double exp
     if (Dl > 1) Dl = 1;
     cD = Lc * D;
     cDl = Ll * Dl;
+    /* a driver's rest at 0 A: at most DR_REST_MAX of its approach, so that it still ramps to
+     * first contact */
+    if (!(rest > 0)) rest = 0;
+    if (rest > DR_REST_MAX * cD) rest = DR_REST_MAX * cD;
     if (lock_delay > Dl - 0.5) lock_delay = Dl - 0.5;
     if (lock_delay < 0) lock_delay = 0;
     if (dir == 0) dir = +1;
     if (dir > 0) {
-        L[0] = dr_tri(psi + cD, D);
-        L[1] = dr_tri(psi + cD + 0.5, D);
+        L[0] = dr_tri(psi + cD, D, cD, rest);
+        L[1] = dr_tri(psi + cD + 0.5, D, cD, rest);
         L[2] = dr_lock(cDl - psi, Dl, lock_delay);
         L[3] = dr_lock(Dl - psi, Dl, lock_delay);
     } else {
         L[0] = dr_lock(psi + cDl, Dl, lock_delay);
         L[1] = dr_lock(psi + cDl + 0.5, Dl, lock_delay);
-        L[2] = dr_tri(cD - psi, D);
-        L[3] = dr_tri(D - psi, D);
+        L[2] = dr_tri(cD - psi, D, cD, rest);
+        L[3] = dr_tri(D - psi, D, cD, rest);
     }
     switch (sequence) {
     case DR_SEQ_TWO_PAIRS: fwd_on = dir > 0; rev_on = dir < 0; break;
@@ -126,8 +136,8 @@ double dr_lock_level(double I_c, double I_c_lock)
 }
 
 lf_status dr_currents_batch(size_t n, const double *psi, const int *dir, double I_m, double I_c,
-                            double I_c_lock, double exponent, double lock_delay, int sequence,
-                            double *I, const lf_logger *log)
+                            double I_c_lock, double exponent, double lock_delay, double rest,
+                            int sequence, double *I, const lf_logger *log)
 {
     size_t i;
     lf_status st = dr_ideal(I_m, I_c, exponent, NULL, NULL, log);
@@ -138,10 +148,13 @@ lf_status dr_currents_batch(size_t n, const double *psi, const int *dir, double 
         return lf_log(log, LF_ERROR, "Drive: sequence = %d must be 0, 1 or 2", sequence);
     if (!dr_fin(lock_delay) || lock_delay < 0 || lock_delay > 0.5)
         return lf_log(log, LF_ERROR, "Drive: lock_delay = %g cycles must be in [0, 0.5]", lock_delay);
+    if (!dr_fin(rest) || rest < 0)
+        return lf_log(log, LF_ERROR, "Drive: rest = %g cycles must be finite and >= 0", rest);
     for (i = 0; i < n; i++) {
         if (!dr_fin(psi[i]))
             return lf_log(log, LF_ERROR, "Drive: psi[%zu] = %g is not finite", i, psi[i]);
-        dr_currents(psi[i], I_m, I_c, I_c_lock, exponent, lock_delay, sequence, dir ? dir[i] : +1,
+        dr_currents(psi[i], I_m, I_c, I_c_lock, exponent, lock_delay, rest, sequence,
+                    dir ? dir[i] : +1,
                     I + 4 * i);
     }
     return LF_OK;
@@ -174,6 +187,9 @@ lf_status dr_check(const dr_params *p, const lf_logger *log)
     if (!dr_fin(p->lock_delay) || p->lock_delay < 0 || p->lock_delay > 0.5)
         return lf_log(log, LF_ERROR, "Drive: lock_delay = %g cycles must be in [0, 0.5]",
                       p->lock_delay);
+    if (!dr_fin(p->rest_time) || p->rest_time < 0)
+        return lf_log(log, LF_ERROR, "Drive: rest_time = %g s must be finite and >= 0 (time a "
+                      "released driver stays at 0 A before its next approach)", p->rest_time);
     if (p->sequence < 0 || p->sequence > 2)
         return lf_log(log, LF_ERROR, "Drive: sequence = %d must be 0 (two pairs), 1 (four pairs) "
                       "or 2 (four pairs backward)", p->sequence);
@@ -245,8 +261,10 @@ lf_status dr_evaluate(const dr_params *p, size_t n, const double *t, double *out
         dir = fabs(v) > 1e-9 * p->tooth ? (v > 0 ? +1 : -1) : 0;
         if (dir != 0) *last_dir = dir;
         psi = (s - s0) / p->tooth;
+        /* rest_time in cycles of the drive frequency f = |v| / t (ch. 5.2.2) */
         dr_currents(psi, p->I_m, p->I_c, dr_lock_level(p->I_c, p->I_c_lock), p->exponent,
-                    p->lock_delay, p->sequence, dir != 0 ? dir : *last_dir, o + DR_OUT_I1);
+                    p->lock_delay, p->rest_time * dr_frequency(v, p->tooth), p->sequence, dir != 0 ? dir : *last_dir,
+                    o + DR_OUT_I1);
         o[DR_OUT_X_CMD] = s;
         o[DR_OUT_V_CMD] = v;
         o[DR_OUT_X] = Q[0];

@@ -26,6 +26,16 @@
  * the lock role comes in lock_delay cycles after its seat (below).
  *
  * Base triangle R(u), u = psi mod 1: rises 0 -> 1 over the duty D, falls back over 1 - D.
+ * Eqs 5.1-5.7 fix the instants at which a driver's ramp (slope s) crosses first contact (Vc) and
+ * the root (Vm); below Vc the set is clear of the flank and gives no force, and the thesis's drive
+ * only has it return to 0 V in between. A V-beam lags its current by its thermal time constant
+ * (eq 3.22): at D close to 1 the triangle falls to 0 and at once starts its next approach, and a
+ * released set never cools back above the tooth-tip line (d < engagement gap) at a few Hz; its
+ * vertical face then blocks the slider at the root. With rest_time > 0 a driver stays at 0 A for
+ * rest_time (rest = rest_time f cycles, at most DR_REST_MAX of its approach 0 -> L_c) and then
+ * ramps to L_c, reaching first contact at the same instant: duty, phase, period and hand-over
+ * instants are unchanged. rest_time is the time the set takes to cool from its root deflection
+ * to the engagement gap (ThermalActuator transient at 0 A).
  * Ideal case (eqs 5.1-5.7 with equal sets): D = 1 / (2 (1 - L_c)), phase 180 deg:
  *   L_1 = R(psi + L_c D)        L_2 = R(psi + L_c D + 1/2)   (forward drivers, fig 5.4)
  *   L_3 = R(L_c D - psi)        L_4 = R(D - psi)             (reverse drivers, fig 5.3)
@@ -57,6 +67,7 @@ extern "C" {
 #endif
 
 #define DR_MAX_WAYPOINTS 8
+#define DR_REST_MAX 0.75  /* a driver rests at most this fraction of its approach to first contact */
 
 /* Sequences (which sets are driven in which direction). */
 enum {
@@ -79,6 +90,8 @@ typedef struct dr_params {
     double exponent;                    /* signal law n: I = I_m L^(1/n), n >= 1 */
     double lock_delay;                  /* cycles a lock set waits after its seat, [0, 0.5] */
     int sequence;                       /* DR_SEQ_* */
+    double rest_time;                   /* time (s) a released driver stays at 0 A before its next
+                                         * approach (at most DR_REST_MAX of it); 0: the triangle */
 } dr_params;
 
 /* Columns of one output row. */
@@ -112,15 +125,15 @@ double dr_frequency(double v, double tooth);
 /* The four set currents at cycle phase psi (see the header comment); dir is the direction of the
  * motion (+1 / -1; 0 is treated as +1): it chooses drivers and lock sets. Levels unchecked. */
 void dr_currents(double psi, double I_m, double I_c, double I_c_lock, double exponent,
-                 double lock_delay, int sequence, int dir, double I[4]);
+                 double lock_delay, double rest, int sequence, int dir, double I[4]);
 
 /* The lock level used: I_c_lock, or I_c when I_c_lock is negative or above I_c. */
 double dr_lock_level(double I_c, double I_c_lock);
 
 /* dr_currents over n phases: I is n x 4; dir may be NULL (all +1). */
 lf_status dr_currents_batch(size_t n, const double *psi, const int *dir, double I_m, double I_c,
-                            double I_c_lock, double exponent, double lock_delay, int sequence,
-                            double *I, const lf_logger *log);
+                            double I_c_lock, double exponent, double lock_delay, double rest,
+                            int sequence, double *I, const lf_logger *log);
 
 /* Validate parameters (LF_ERROR naming the parameter). */
 lf_status dr_check(const dr_params *p, const lf_logger *log);

@@ -75,6 +75,7 @@ static void dr_read_params(const struct lf_vars *v, dr_params *p)
     p->exponent = v->exponent;
     p->lock_delay = v->lock_delay;
     p->sequence = v->sequence;
+    p->rest_time = v->rest_time;
 }
 
 static lf_status dr_write(dr_model *m, struct lf_vars *v, double t, const lf_logger *log)

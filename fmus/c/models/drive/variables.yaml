@@ -59,6 +59,7 @@ variables:
   - {name: exponent, type: Real, causality: parameter, variability: fixed, start: 2.0, description: "signal law n: I = I_m L^(1/n) with L the triangular drive level (1: triangular currents; 2: triangular Joule power, displacement ~ linear in time for a V-beam)"}
   - {name: lock_delay, type: Real, causality: parameter, variability: fixed, start: 0.25, description: "cycles a lock set stays at 0 A after its seat instant before stepping onto its reversed triangle (clipped to duty - 1/2)"}
   - {name: sequence, type: Integer, causality: parameter, variability: fixed, start: 2, description: "0 two pairs per direction, 1 four pairs both ways (figs 5.3-5.4), 2 four pairs backward only (ch. 5.2.1)"}
+  - {name: rest_time, type: Real, causality: parameter, variability: fixed, start: 0.0, unit: s, description: "time a released driver stays at 0 A before its approach to first contact (at most 3/4 of that approach; it then ramps to Vc at the instant eqs 5.2-5.4 give), so that it cools out of the tooth below the engagement gap (0: the function generator's triangle of figs 5.6-5.7)"}
   - {name: I_1, type: Real, causality: output, variability: continuous, unit: A, description: "actuation current of set 1 (forward teeth)"}
   - {name: I_2, type: Real, causality: output, variability: continuous, unit: A, description: "actuation current of set 2 (forward teeth)"}
   - {name: I_3, type: Real, causality: output, variability: continuous, unit: A, description: "actuation current of set 3 (reverse teeth)"}
