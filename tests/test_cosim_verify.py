@@ -173,3 +173,36 @@ def test_cli_exit_codes(tmp_path, default_run):
     from ligafab.cosim.cli import main
     assert main(["verify", str(THESIS), "--out", str(tmp_path / "t"), "--quiet", "--no-progress"]) == 1
     assert main(["verify", str(tmp_path / "missing.yaml"), "--out", str(tmp_path / "m"), "--quiet"]) == 2
+
+
+@pytest.mark.parametrize("dx0, dphase", [(1e-12, 0.0), (-1e-12, 0.0), (0.0, 1e-12), (0.0, -1e-12)])
+def test_tooth_boundary_ties_do_not_decide_the_motion(tmp_path, dx0, dphase):
+    """The default motors start with sets exactly on their seats (phases 0 and t/2 from x0): the
+    contact logic must not depend on which side of a tooth boundary round-off puts them. Moving
+    x0 or every phase by 1e-12 m moves the sliders and the platform by about that much, nothing
+    more (before the tie tolerance, phases - 1e-12 m put the seated sets on the next tooth's tip
+    and the sliders jumped half a tooth, 10 um, at t0)."""
+    import copy
+
+    from ligafab.cosim.master import simulate
+    from ligafab.cosim.ssp import write_ssp
+    from ligafab.cosim.system import LIMBS, MODEL_FILES, lm_name
+    path = recipes.default_design_path()
+    stage = verify.Stage(design=recipes.load_design(path), design_path=path)
+    prep = verify.prepare(stage, tmp_path)
+    sig = ["LM_1.x", "LM_2.x", "LM_3.x", "Manipulator.X", "Manipulator.Y", "Manipulator.Z"]
+    base = simulate(prep.ssp_path, record=sig, init_sweeps=verify.INIT_SWEEPS)
+    system = copy.deepcopy(prep.system)
+    for i in LIMBS:
+        par = system.component(lm_name(i)).parameters
+        assert par["phase_2"] == 0.0 and par["phase_1"] == pytest.approx(par["tooth"] / 2)  # the ties
+        par["x0"] += dx0
+        for k in (1, 2, 3, 4):
+            par[f"phase_{k}"] += dphase
+    moved = tmp_path / "moved.ssp"
+    write_ssp(moved, system, {MODEL_FILES[m]: prep.fmu_paths[m] for m in verify.MODELS})
+    res = simulate(moved, record=sig, init_sweeps=verify.INIT_SWEEPS)
+    assert len(res.time) == len(base.time)
+    for name in sig:
+        # 1 nm: a thousand times the perturbation, a thousandth of the tracking tolerance
+        assert np.abs(res[name] - base[name]).max() < 1e-9, name

@@ -9,6 +9,12 @@
 
 #define LM_PI 3.14159265358979323846
 #define LM_DFREE_TINY 1e-9   /* m: below this d_free the thermal stiffness is k_thermal */
+/* Tooth-boundary ties: a slider position within LM_TIE of the pitch from a tooth boundary (a seat
+ * or a tip) is on that boundary (20 pm for 20 um teeth: far below any physical tolerance, far
+ * above the round-off of positions and phases computed in metres). Every decision on which side
+ * of a boundary an impactor is (the groove it starts in or enters, seated or not) uses it, so
+ * that phases of exactly t/2 or 0 and a perturbation of 1e-12 m give the same motion. */
+#define LM_TIE 1e-6
 /* Round-off an actuator model may leave on an unpowered set's characteristic (e.g. -4e-22 m from
  * a field a few ulps below ambient): negative d_free / F_blocked down to -1 fm / -1 fN (1e-6 of an
  * atomic spacing, 1e-12 of the forces in play) count as 0; anything more negative is an error. */
@@ -164,12 +170,12 @@ static double lm_y(const lm_params *p, int k, double x)
     return lm_sign[k] * (x - p->x0 - p->phase[k]);
 }
 
-/* Groove a set enters at y: w = y - n t in [0, t). An impactor coming down exactly at a tooth
- * boundary (within 1e-9 t) lands on the tip of the next tooth, which is where the root face
- * ends: w = 0, D = gap. */
+/* Groove a set enters at y: w = y - n t in [0, t). An impactor coming down at a tooth boundary
+ * (within LM_TIE t) lands on the tip of the next tooth, which is where the root face ends: w = 0,
+ * D = gap (lm_step then decides whether it fits into the root it is over instead). */
 static double lm_groove_enter(const lm_params *p, double y)
 {
-    return floor(y / p->tooth + 1e-9);
+    return floor(y / p->tooth + LM_TIE);
 }
 
 /* Flank limit D = gap + w / tan(theta). */
@@ -309,8 +315,8 @@ static void lm_fill_outputs(const lm_ctx *c, const lm_state *s, double F_load, i
             double D = lm_flank(c, w);
             F = lm_contact(c, k, w);
             if (D < d) d = D;
-            if (F > 0 && w < p->tooth * (1 - 1e-9)) pressing_unseated[lm_sign[k] > 0 ? 0 : 1] = 1;
-            if (w >= p->tooth * (1 - 1e-9)) seated[lm_sign[k] > 0 ? 0 : 1] = 1;
+            if (F > 0 && w < p->tooth * (1 - LM_TIE)) pressing_unseated[lm_sign[k] > 0 ? 0 : 1] = 1;
+            if (w >= p->tooth * (1 - LM_TIE)) seated[lm_sign[k] > 0 ? 0 : 1] = 1;
             if (F > 0) pressing[lm_sign[k] > 0 ? 0 : 1] = 1;
         }
         out[LM_OUT_D1 + k] = d;
@@ -353,8 +359,9 @@ lf_status lm_init(const lm_params *p, const lm_inputs *in, lm_state *s, const lf
     s->v = 0.0;
     for (k = 0; k < LM_NSETS; k++) {
         s->engaged[k] = c.set[k].engaged;
-        /* at x0 + phase_k the set is seated: the boundary belongs to the root, w in (0, t] */
-        s->groove[k] = ceil(lm_y(p, k, s->x) / p->tooth - 1e-9) - 1.0;
+        /* at x0 + phase_k the set is seated: the boundary (within LM_TIE t) belongs to the root,
+         * w in (-LM_TIE t, t + LM_TIE t] */
+        s->groove[k] = ceil(lm_y(p, k, s->x) / p->tooth - LM_TIE) - 1.0;
     }
     return st;
 }
@@ -405,7 +412,7 @@ lf_status lm_step(const lm_params *p, lm_state *s, const lm_inputs *in, double h
         int boundary[LM_NSETS], any = 0, dir0 = 0;
         for (k = 0; k < LM_NSETS; k++) {
             double w = lm_y(p, k, s->x) - n.groove[k] * p->tooth;
-            boundary[k] = c.set[k].engaged && !s->engaged[k] && w <= 1e-9 * p->tooth;
+            boundary[k] = c.set[k].engaged && !s->engaged[k] && w <= LM_TIE * p->tooth;
             any |= boundary[k];
         }
         if (any) {
@@ -431,8 +438,8 @@ lf_status lm_step(const lm_params *p, lm_state *s, const lm_inputs *in, double h
     if (dir != 0 && xi > 0) {
         for (k = 0; k < LM_NSETS; k++) {
             if (!n.engaged[k] || lm_sign[k] == dir) continue;
-            n.groove[k] = floor(lm_y(p, k, n.x) / p->tooth);
-            /* at the exact end of a tooth w = 0 belongs to the groove just left */
+            n.groove[k] = floor(lm_y(p, k, n.x) / p->tooth + LM_TIE);
+            /* at the end of a tooth (within LM_TIE t) w = 0 belongs to the groove just left */
         }
     }
     *s = n;

@@ -20,6 +20,8 @@
  *   the flank admits d_k <= D_k = gap + w_k / tan(theta); a set whose tip is below the tip line
  *   (d_k > gap) blocks motion of the slider in its own push direction at the root (the vertical
  *   faces meet), and is pushed back out along its flank (back-driven) by motion the other way.
+ *   Positions within 1e-6 of the pitch of a tooth boundary count as on it (LM_TIE in core.c), so
+ *   sets started exactly on their seats move the same when round-off puts them 1e-12 m either side.
  *
  * Actuator force (eqs 3.13-3.15 read with NOTES.md): one side of set k at yoke displacement d
  *   F_k(d) = F_blocked_k (1 - d / d_free_k) - k_beam d
