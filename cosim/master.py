@@ -77,24 +77,52 @@ class Result:
         return name in self._index
 
 
+_SINKS: "weakref.WeakSet[_Logger]" = None  # the open masters' loggers (set up on first use)
+_CALLBACKS = None                           # one fmi2CallbackFunctions for the whole process
+
+
+def _dispatch(env, instance, status, category, message):
+    """The process-wide logger: FMPy's native logger proxy keeps ONE Python callback for the
+    whole process (the one registered last), also for FMUs that FMPy itself runs with its default
+    callbacks. A callback owned by a master would dangle once that master is gone (a crash at the
+    next message from any FMU); this one lives as long as the process and hands each message to
+    every open master's logger."""
+    for sink in list(_SINKS or ()):
+        sink._log(env, instance, status, category, message)
+
+
+def _process_callbacks():
+    global _SINKS, _CALLBACKS
+    if _CALLBACKS is None:
+        import weakref
+
+        from fmpy import calloc, free
+        from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                               fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+        _SINKS = weakref.WeakSet()
+        cb = fmi2CallbackFunctions()
+        cb.logger = fmi2CallbackLoggerTYPE(_dispatch)
+        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        _CALLBACKS = cb
+    try:
+        from fmpy.logging import addLoggerProxy
+        addLoggerProxy(ctypes.byref(_CALLBACKS))   # (again: FMPy may have registered its own since)
+    except Exception:  # pragma: no cover - FMPy without its logger proxy
+        pass
+    return _CALLBACKS
+
+
 class _Logger:
     """fmi2CallbackLogger sink: messages per instance (formatted by FMPy's C logger proxy)."""
 
     def __init__(self):
-        from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
-        from fmpy import calloc, free
-        from fmpy.fmi2 import fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE
-
         self.messages: list[tuple[str, int, str]] = []
-        self.callbacks = fmi2CallbackFunctions()
-        self.callbacks.logger = fmi2CallbackLoggerTYPE(self._log)
-        self.callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        self.callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        try:
-            from fmpy.logging import addLoggerProxy
-            addLoggerProxy(ctypes.byref(self.callbacks))
-        except Exception:  # pragma: no cover - FMPy without its logger proxy
-            pass
+        self.callbacks = _process_callbacks()
+        _SINKS.add(self)
+
+    def close(self):
+        _SINKS.discard(self)
 
     def _log(self, env, instance, status, category, message):
         text = message.decode("utf-8", "replace") if isinstance(message, bytes) else str(message)
@@ -502,6 +530,7 @@ class Master:
             except Exception:
                 pass
         self.instances = []
+        self._logger.close()
         shutil.rmtree(self._tmp, ignore_errors=True)
 
     def __enter__(self):
