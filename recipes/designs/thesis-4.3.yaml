@@ -45,7 +45,7 @@ motor:
   dimple: {size: 20 um, pitch: 400 um}
   support_beam: {length: 800 um, width: 12 um, folds: 2}   # 12 um: clears the 10 um rule after rotation
   cap: {length: 600 um, width: 200 um, anchor: 150 um}
-  engagement_gap: 8 um              # verify: was 5 um; a released set cools only to about 5.4 um of yoke travel between strokes at 4.6 Hz (thermal lag), so 5 um of clearance never lets it out of the tooth
+  engagement_gap: 8 um              # verify: as the default design (micromanipulator.yaml): at 5 um the platform lands 25.5 um from waypoint 4 there
   pads: 6
 
 # Pseudo-rigid-body mechanism (table 3.2; PRRRR limbs at phi = 90/210/330 deg).
