@@ -2,7 +2,7 @@
 
     python bench/cosim.py [DESIGN] [--repeat N] [--step H]
 
-Both importers load the same system.ssp (17 FMUs, 93 connections), apply its .ssv parameter set,
+Both importers load the same system.ssp (19 FMUs, 54 connections), apply its .ssv parameter set,
 run the whole trajectory with the same fixed step and record the same signals: every Real
 output (ligafab: in memory; Ecos: its CSV writer). Wall time covers load + initialize + run (best
 of N). Printed: both times, the ratio ligafab / Ecos (target <= 1.0), and the ratio against Ecos
