@@ -2,6 +2,7 @@
 
     build(design) -> (DeviceParams, Cell)         write_mask_set(design, out_dir) -> manifest dict
     open_areas(design) -> {process layer: {"open_area_m2", "tone"}}   (no mask set written)
+    actuator_density(design) -> density maps + the motors' V-beam area per tile (no mask set)
 
 The whole set is written into a temporary folder next to `out_dir` and swapped in at the end, so
 an existing mask set is replaced whole or not at all. Every output is byte-identical for the same
@@ -106,6 +107,65 @@ def open_areas(design, built=None) -> dict:
                      "tone": m.tone} for m in dev.layers}
 
 
+def _density_entry(area, dens, edges, half, size) -> dict:
+    """A mask's manifest density record: 1 mm tiles, rows bottom-up from the lower-left corner."""
+    return {"tile_m": TILE * 1e-6, "nx": len(edges) - 1, "ny": len(edges) - 1,
+            "origin_m": [-half * 1e-6, -half * 1e-6],
+            "min": round(float(dens.min()), 6), "max": round(float(dens.max()), 6),
+            "mean": round(area / (size ** 2), 10),
+            "map": [[round(float(v), 4) for v in row] for row in dens]}
+
+
+def _vbeam_polygons(cell, transform=None, layer: str = "L2", inside_test: bool = False) -> list:
+    """Flattened die polygons (um) of the V-beams of the motors' actuators (the test actuator's
+    V-beams, a characterisation structure outside the verified system, are left out)."""
+    from ligafab.layout.geom import apply, ref_matrix
+    import numpy as np
+    m = np.eye(3) if transform is None else transform
+    out = []
+    for r in cell.refs:
+        mm = m @ ref_matrix(r)
+        test = inside_test or r.cell.name.startswith("TESTACT")
+        if r.cell.name.startswith("VBEAM_"):
+            if not test:
+                out.extend(apply(mm, p) for p in r.cell.flat(layer))
+        else:
+            out.extend(_vbeam_polygons(r.cell, mm, layer, test))
+    return out
+
+
+def actuator_density(design, built=None) -> dict:
+    """Where the motors' V-beams sit on the density tiles, and every mask's density map, from one
+    build of the die (what a study needs to put the plating non-uniformity on the actuators):
+
+        {"tile_m", "origin_m", "nx", "ny",                          as in manifest masks[].density
+         "tile_areas_m2": rows bottom-up, "vbeams": count,
+         "vbeam_area_m2": V-beam (L2) area in each tile, rows bottom-up,
+         "maps": {process layer: density map as manifest.json states it (4 decimals)}}
+    """
+    import numpy as np
+    from ligafab.layout import writer
+    dev, top = built or build(design)
+    half = dev.die.size / 2
+    with tempfile.TemporaryDirectory(prefix="ligafab-density-") as tmp:
+        _, written = _write_combined(design, top, layer_map(dev), Path(tmp) / "combined.gds")
+    maps, edges = {}, None
+    for m in dev.layers:
+        area, dens, edges = writer.area_and_density(_mask_polygons(written, m), half, TILE)
+        maps[m.name] = _density_entry(area, dens, edges, half, dev.die.size)["map"]
+    beams = _vbeam_polygons(top)
+    if not beams:
+        raise LigafabError(f"design {design.name} has no V-beam actuators in its layout")
+    count = len(beams) // 2                     # two arms per V-beam
+    _, frac, _ = writer.area_and_density(writer.union(beams), half, TILE)
+    widths = np.diff(edges) * 1e-6
+    areas = np.outer(widths, widths)
+    return {"tile_m": TILE * 1e-6, "origin_m": [-half * 1e-6, -half * 1e-6],
+            "nx": len(edges) - 1, "ny": len(edges) - 1,
+            "tile_areas_m2": areas.tolist(), "vbeams": count,
+            "vbeam_area_m2": (frac * areas).tolist(), "maps": maps}
+
+
 def write_into(design, folder: Path, run_drc: bool = True, built=None, deck=None) -> dict:
     """Write the complete set into an existing empty folder; returns the manifest."""
     from ligafab.layout import writer
@@ -121,16 +181,13 @@ def write_into(design, folder: Path, run_drc: bool = True, built=None, deck=None
         writer.write_gds(writer.to_library(top, lmap, only=m.name, name=f"{name}-{m.name}".upper()),
                          path)
         area, dens, edges = writer.area_and_density(_mask_polygons(written, m), half, TILE)
+        density = _density_entry(area, dens, edges, half, dev.die.size)
         masks.append({
             "name": f"{name}-{m.name}", "process_layer": m.name, "file": path.name,
             "gds_layer": m.gds_layer, "gds_datatype": m.gds_datatype, "resist": m.resist,
             "tone": m.tone, "field": "dark" if m.tone == "digitized data clear" else "clear",
             "open_area_m2": _open_area_m2(area),
-            "density": {"tile_m": TILE * 1e-6, "nx": len(edges) - 1, "ny": len(edges) - 1,
-                        "origin_m": [-half * 1e-6, -half * 1e-6],
-                        "min": round(float(dens.min()), 6), "max": round(float(dens.max()), 6),
-                        "mean": round(area / (dev.die.size ** 2), 10),
-                        "map": [[round(float(v), 4) for v in row] for row in dens]},
+            "density": density,
             "sha256": _sha(path)})
     colors = {lmap[m.name]: COLORS[i % len(COLORS)] for i, m in enumerate(dev.layers)}
     lyp = folder / f"{name}.lyp"

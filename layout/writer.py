@@ -77,6 +77,12 @@ def polygon_area(polys: list) -> float:
     return float(sum(p.area() for p in polys))
 
 
+def union(arrays) -> list:
+    """gdstk polygons of the union of plain (N, 2) um arrays (geom.Cell.flat output)."""
+    polys = [gdstk.Polygon(np.asarray(a, dtype=float)) for a in arrays]
+    return gdstk.boolean(polys, [], "or", precision=1e-3) if polys else []
+
+
 def area_and_density(polys: list, half: float, tile: float) -> tuple:
     """Exact area (um^2) of unioned polygons and the fraction covered per tile.
 

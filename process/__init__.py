@@ -8,6 +8,7 @@
     # `ligafab plan` draws its masks), or plan(process, {"L1": 6e-5, ...}) with m^2
 
 Modules: recipes (loader), schema (JSON Schema), plating (schedule), faraday, chemistry (bath),
+current_distribution (local plated-thickness factor from a mask density map),
 stress (eqs 2.1-2.3), rules (findings), traveler (run card), planner (plan + writers),
 manifest (mask manifest reader). This package never imports layout, fmus or cosim.
 """

@@ -89,7 +89,8 @@ def summarize(study, rows: list[dict], worst: int = 10) -> dict:
     return {"study": study.name, "title": study.title, "design": study.design_file,
             "study_file": study.file, "digest": study.digest,
             "varied": [{"path": v.path, "distribution": v.distribution, "relative": v.relative,
-                        "params_si": dict(v.params)} for v in study.varied],
+                        "params_si": dict(v.params), "density_factor": v.factor}
+                       for v in study.varied],
             "grid": [{"path": a.path, "values_si": list(a.values)} for a in study.grid],
             "evaluator": study.evaluator, "seed": study.seed, "samples": n, "size": study.size,
             "passed": passed, "errors": errors,

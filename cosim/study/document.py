@@ -21,6 +21,22 @@
 Distributions: normal (mean, std), uniform (low, high), lognormal (median, sigma = std of the
 log), truncated_normal (mean, std, low, high). mean/median default to the design's value;
 `relative: true` makes the parameters dimensionless factors on it (plating non-uniformity).
+Plating non-uniformity from the masks' density maps: `density_map` on a layer thickness,
+
+      metrology.thickness.L2: {distribution: normal, relative: true, mean: 1, std: 3 %, density_map: true}
+      metrology.thickness.L1: {distribution: normal, relative: true, std: 3 %,
+                               density_map: {radius: 20 mm}}   # die centre 20 mm off the wafer centre
+
+makes sample thickness = nominal x local factor x draw (draw: the run-to-run factor; with
+relative: false the draw is the Faraday-mean thickness and the factor multiplies it). The local
+factor is ligafab.process.current_distribution.weighted_factor on the layer's own mask density map
+(ligafab masks: 1 mm tiles), averaged over the tiles under the motors' V-beams weighted by the
+V-beam area in each (ligafab.layout.masks.actuator_density; the test actuator is left out). The
+masks are drawn once, when the study is loaded, never per sample; `density_map: {radius: r}` adds
+the wafer-edge term (edge 1.2x the centre, NOTES.md section 3) for a die centred r from the
+centre of the recipe's substrate (radius <= diameter / 2). Only `metrology.thickness.<layer>`
+paths take density_map; the factor is part of the Varied record (Varied.factor), so a sample's
+inputs still depend only on (seed, index).
 Paths: see ligafab.cosim.study.paths; `process.*` paths vary the design's process recipe (e.g.
 process.substrate.oxide.thickness, the gap of the one-layer process), and a sample's design file
 then comes with its own copy of the recipe.
@@ -72,6 +88,7 @@ class Varied:
     nominal: float
     integer: bool
     line: int
+    factor: float = 1.0   # local plated-thickness factor (density_map), 1 without
 
     def draw(self, rng: np.random.Generator) -> float:
         p = dict(self.params)
@@ -88,6 +105,7 @@ class Varied:
             x = p["mean"] + p["std"] * float(ndtri(rng.uniform(ndtr(a), ndtr(b))))
             x = min(max(x, p["low"]), p["high"])
         x = float(x) * self.nominal if self.relative else float(x)
+        x *= self.factor
         return float(round(x)) if self.integer else x
 
 
@@ -255,7 +273,9 @@ def load_study(path, *, evaluator: str | None = None) -> Study:
         raise doc.error(sections["grid"][both[0]][0], f"grid.{both[0]}",
                         "varied both on a grid and by a distribution")
     axes = tuple(_grid_axis(doc, p, line, node, design) for p, (line, node) in sections["grid"].items())
-    varied = tuple(_varied(doc, p, line, node, design) for p, (line, node) in sections["vary"].items())
+    densities = _DensityCache(design)
+    varied = tuple(_varied(doc, p, line, node, design, densities)
+                   for p, (line, node) in sections["vary"].items())
     title, _ = scalar("title", name)
     study = Study(file=file, name=name, title=str(title), design_file=str(design_file),
                   evaluator=str(evaluator), samples=samples, seed=seed, varied=varied, grid=axes,
@@ -315,7 +335,69 @@ def _value(doc, kind, node, field, *, dimensionless=False, check_range=True):
     return unbounded.parse(node, Context(doc.file), field)
 
 
-def _varied(doc, path, line, node, design) -> Varied:
+class _DensityCache:
+    """The design's mask density maps and V-beam tiles, drawn at most once per study."""
+
+    def __init__(self, design):
+        self.design, self._data = design, None
+
+    def get(self):
+        if self._data is None:
+            from ligafab.layout import masks
+            self._data = masks.actuator_density(self.design)
+        return self._data
+
+
+def _density_factor(doc, path, spec, where, design, densities) -> float:
+    """The local plated-thickness factor at the V-beams for a `density_map` entry (1.0 without)."""
+    from ligafab.process import current_distribution as cd
+    from ligafab.process import fields
+    from ligafab.process.yamlsrc import Map
+    dline, dnode = spec["density_map"]
+    field = where + ".density_map"
+    allowed = "true, false or {radius: <die centre's distance from the wafer centre>}"
+    radius = None
+    if isinstance(dnode, Map):
+        for key, (kline, _) in dnode.items.items():
+            if key != "radius":
+                raise doc.error(kline, f"{field}.{key}", f"unknown key {key!r}", allowed)
+        if "radius" not in dnode.items:
+            raise doc.error(dline, field, "a mapping needs radius", allowed)
+        radius = _value(doc, fields.Quantity("length", lower=0.0), dnode.items["radius"][1],
+                        field + ".radius")
+    else:
+        flag = _plain(dnode)
+        if not isinstance(flag, bool):
+            raise doc.error(dline, field, f"{flag!r}", allowed)
+        if not flag:
+            return 1.0
+    parts = design_paths.split(path)
+    if len(parts) != 3 or parts[:2] != ["metrology", "thickness"]:
+        raise doc.error(dline, field, f"density_map applies to a layer's plated thickness, not {path!r}",
+                        "metrology.thickness.<layer> ("
+                        + ", ".join(f"metrology.thickness.{n}" for n in design_paths._layer_names(design))
+                        + ")")
+    layer = parts[2]
+    data = densities.get()
+    if layer not in data["maps"]:
+        raise doc.error(dline, field, f"the masks have no layer {layer!r}", ", ".join(data["maps"]))
+    wafer_radius = None
+    if radius is not None:
+        wafer_radius = design.process.substrate.diameter / 2
+        if radius > wafer_radius:
+            raise doc.error(dnode.items["radius"][0], field + ".radius",
+                            f"{radius * 1e3:g} mm is off the {wafer_radius * 2e3:g} mm wafer",
+                            f"0 .. {wafer_radius * 1e3:g} mm")
+    try:
+        return cd.weighted_factor(data["maps"][layer], data["vbeam_area_m2"],
+                                  tile_areas=data["tile_areas_m2"], radius=radius or 0.0,
+                                  wafer_radius=wafer_radius)
+    except ValueError as exc:
+        raise doc.error(dline, field, f"mask {layer} at the V-beams: {exc}",
+                        "a layer whose mask is open in every tile under the V-beams") from None
+
+
+def _varied(doc, path, line, node, design, densities=None) -> Varied:
     from ligafab.process.yamlsrc import Map
     kind, nominal, integer = _target(doc, "vary", path, line, design)
     where = f"vary.{path}"
@@ -332,9 +414,12 @@ def _varied(doc, path, line, node, design) -> Varied:
         raise doc.error(spec["relative"][0], where + ".relative", f"{relative!r}", "true or false")
     names = DISTRIBUTIONS[dist]
     for key, (kline, _) in spec.items():
-        if key not in (*names, "distribution", "relative"):
+        if key not in (*names, "distribution", "relative", "density_map"):
             raise doc.error(kline, f"{where}.{key}", f"not a parameter of {dist}",
-                            ", ".join(names) + ", relative")
+                            ", ".join(names) + ", relative, density_map")
+    factor = 1.0
+    if "density_map" in spec:
+        factor = _density_factor(doc, path, spec, where, design, densities or _DensityCache(design))
     p = {}
     for pname in names:
         if pname not in spec:
@@ -370,7 +455,7 @@ def _varied(doc, path, line, node, design) -> Varied:
             raise bad("low", f"[low, high] holds no probability of the normal (mass {mass:.3g})",
                       "an interval within a few std of the mean")
     return Varied(path=path, distribution=dist, params=tuple((n, p[n]) for n in names),
-                  relative=relative, nominal=nominal, integer=integer, line=line)
+                  relative=relative, nominal=nominal, integer=integer, line=line, factor=factor)
 
 
 def _grid_axis(doc, path, line, node, design) -> GridAxis:

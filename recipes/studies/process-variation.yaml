@@ -10,7 +10,9 @@ evaluator: verify
 samples: 200
 seed: 20261213
 vary:
-  metrology.thickness.L2: {distribution: normal, relative: true, mean: 1, std: 5 %}
-  metrology.thickness.L1: {distribution: normal, relative: true, mean: 1, std: 5 %}
+  # thickness = plan x local factor at the V-beams (the layer's mask density map, 1 mm tiles;
+  # ligafab.process.current_distribution) x the run-to-run draw
+  metrology.thickness.L2: {distribution: normal, relative: true, mean: 1, std: 5 %, density_map: true}
+  metrology.thickness.L1: {distribution: normal, relative: true, mean: 1, std: 5 %, density_map: true}
   metrology.width_bias: {distribution: truncated_normal, mean: -0.3 um, std: 0.3 um, low: -1.2 um, high: 0.6 um}
   motor.friction: {distribution: uniform, low: 0.35, high: 0.60}
