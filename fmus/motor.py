@@ -145,25 +145,25 @@ def wedge_ratios(theta: float, mu: float) -> tuple[float, float]:
     return r_f.value, r_b.value
 
 
-def wedge_slider_force(F_n, theta: float, mu: float):
-    """Eq 3.25: slider force of a set whose two actuators each push with F_n (N)."""
+def _wedge_map(function: str, name: str, forces, theta: float, mu: float):
+    """Apply one of the C wedge maps (eq 3.25 or its inverse) elementwise to `forces`."""
     theta, mu = _angle("theta", theta), _friction(mu)
-    a = _array("F_n", F_n)
+    a = _array(name, forces)
     flat = a.reshape(-1).copy()
     out = np.empty_like(flat)
-    _call("lm_wedge_slider_force", flat.size, _ptr(flat), theta, mu, _ptr(out))
+    _call(function, flat.size, _ptr(flat), theta, mu, _ptr(out))
     return float(out[0]) if a.ndim == 0 else out.reshape(a.shape)
+
+
+def wedge_slider_force(F_n, theta: float, mu: float):
+    """Eq 3.25: slider force of a set whose two actuators each push with F_n (N)."""
+    return _wedge_map("lm_wedge_slider_force", "F_n", F_n, theta, mu)
 
 
 def wedge_actuator_force(F_slider, theta: float, mu: float):
     """Inverse of eq 3.25: the force F_r one actuator must deliver for the slider force F_slider
     (ch. 4.3: 2.57 mN at 30 deg, mu 0.53 -> 2.05 mN)."""
-    theta, mu = _angle("theta", theta), _friction(mu)
-    a = _array("F_slider", F_slider)
-    flat = a.reshape(-1).copy()
-    out = np.empty_like(flat)
-    _call("lm_wedge_actuator_force", flat.size, _ptr(flat), theta, mu, _ptr(out))
-    return float(out[0]) if a.ndim == 0 else out.reshape(a.shape)
+    return _wedge_map("lm_wedge_actuator_force", "F_slider", F_slider, theta, mu)
 
 
 def deflection_for_travel(dx, theta: float):
